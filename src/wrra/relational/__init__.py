@@ -1,0 +1,1 @@
+"""wrra.relational."""
