@@ -1,0 +1,108 @@
+"""Typed sensor records: what the robot's cameras, odometer and laser report.
+
+These are the interface between the simulated world (``wrra.envs``) and perception.
+They hold no physics, so perception is tested with hand-made records.
+Bearings are in radians relative to the robot's heading (counter-clockwise
+positive, in ``[-pi, pi)``); ranges in metres from the robot's centre.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = [
+    "BehaviorResult",
+    "DoorDetection",
+    "ObjectDetection",
+    "Outcome",
+    "Percept",
+    "Pose",
+]
+
+
+@dataclass(frozen=True, slots=True)
+class Pose:
+    """A planar pose: position in metres and heading in radians."""
+
+    x: float
+    y: float
+    theta: float
+
+
+@dataclass(frozen=True, slots=True)
+class ObjectDetection:
+    """One object seen by a semantic object camera."""
+
+    object_id: str
+    object_class: str
+    bearing: float
+    range: float
+    camera: str = "object"
+
+
+@dataclass(frozen=True, slots=True)
+class DoorDetection:
+    """One door seen by the door camera (only doors of the room the robot is in:
+    door markers are mounted on the room side of each frame)."""
+
+    door_id: str
+    bearing: float
+    range: float
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Percept:
+    """Everything the sensors report at one instant.
+
+    ``at_door`` names the door the robot stands in front of and faces (close enough
+    to see the adjacent place through it), else ``None``. ``laser`` holds the range of
+    each beam in metres, beams evenly spread over the scanner's field of view.
+    """
+
+    objects: tuple[ObjectDetection, ...]
+    doors: tuple[DoorDetection, ...]
+    pose: Pose
+    at_door: str | None = None
+    laser: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    @property
+    def door_ids(self) -> tuple[str, ...]:
+        """The ids of the doors seen, sorted."""
+        return tuple(sorted({d.door_id for d in self.doors}))
+
+
+class Outcome(enum.Enum):
+    """How a behavior ended."""
+
+    SUCCEEDED = "succeeded"
+    FAILED = "failed"
+    TIMED_OUT = "timed_out"
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class BehaviorResult:
+    """The result of running one behavior in the world.
+
+    ``objects_seen`` lists each object (first detection, by id) seen since the last
+    door crossing within this behavior, or since its start when no door was crossed;
+    ``objects_seen_before_crossing`` the ones seen before that crossing.
+    ``crossed_door`` is the door whose gap the robot passed through, if any.
+    ``percept`` is the sensor reading when the behavior ended.
+    """
+
+    outcome: Outcome
+    ticks: int
+    seconds: float
+    path_length: float
+    objects_seen: tuple[ObjectDetection, ...]
+    percept: Percept
+    crossed_door: str | None = None
+    objects_seen_before_crossing: tuple[ObjectDetection, ...] = ()
+    message: str = ""
+
+    @property
+    def succeeded(self) -> bool:
+        return self.outcome is Outcome.SUCCEEDED
