@@ -18,12 +18,13 @@ constants, so ``abstract(abstract(s)) == abstract(s)``.
 
 >>> s = Situation.parse("inRoom(livingroom) ∧ nonTargetRoom(livingroom) ∧ "
 ...     "seeDoors() ∧ notAllDoorsVisited() ∧ seeNonVisitedDoor(d1) ∧ seeNextPlace(p2)")
->>> print(*abstract(s), sep=" ∧\n")
-inRoom(X) ∧
-nonTargetRoom(X) ∧
-seeDoors() ∧
-notAllDoorsVisited() ∧
-seeNonVisitedDoor(Y) ∧
+>>> for atom in abstract(s):
+...     print(atom)
+inRoom(X)
+nonTargetRoom(X)
+seeDoors()
+notAllDoorsVisited()
+seeNonVisitedDoor(Y)
 seeNextPlace(Z)
 >>> grounding(Atom.parse("goToNextPlace(Z)"), s)
 (Atom(predicate='goToNextPlace', args=('p2',)),)
