@@ -131,13 +131,16 @@ def moving_average(y: ArrayLike, window: int) -> np.ndarray:
 
     Entry i is the mean of ``y[max(0, i - window + 1) : i + 1]``: the first
     ``window - 1`` entries average over the episodes seen so far, so the result can be
-    plotted against the same x. ``window=1`` returns ``y`` unchanged.
+    plotted against the same x. ``window=1`` returns ``y`` unchanged. Any finite
+    values may be smoothed (returns and costs too, not only performance).
 
     >>> moving_average([0, 1, 1, 0], 2).tolist()
     [0.0, 0.5, 1.0, 0.5]
     """
     window = _count(window, "window", "moving_average")
-    ys = _performance(y, "moving_average")
+    ys = np.asarray(y, dtype=float)
+    if ys.ndim != 1 or not np.all(np.isfinite(ys)):
+        raise MetricInputError("moving_average: y must be 1-d and finite")
     sums = np.concatenate(([0.0], np.cumsum(ys)))
     idx = np.arange(1, ys.size + 1)
     lo = np.maximum(0, idx - window)
