@@ -53,6 +53,7 @@ from typing import TYPE_CHECKING
 from urllib.parse import quote
 
 from wrra.errors import WrraError
+from wrra.kb.names import KNOWROB_NEW
 from wrra.perception.detections import ObjectDetection
 from wrra.perception.place_inference import UNKNOWN_PLACE, PlaceBelief, PlaceInference
 
@@ -73,7 +74,7 @@ __all__ = [
 ]
 
 #: KnowRob's namespace, used for object and room classes.
-KNOWROB = "http://knowrob.org/kb/knowrob.owl#"
+KNOWROB = KNOWROB_NEW
 #: The namespace of map instances (places, doors, objects) and map relations.
 WRRA = "urn:wrra:map#"
 

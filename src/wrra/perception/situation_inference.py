@@ -47,7 +47,6 @@ inRoom(livingroom) ∧ nonTargetRoom(livingroom) ∧ seeNoDoors() ∧ notAllDoor
 
 from __future__ import annotations
 
-import re
 from collections.abc import Iterable
 from functools import lru_cache
 
@@ -59,12 +58,8 @@ from wrra.relational.logic import Atom, Situation
 
 try:
     from wrra.kb import constant_name
-except ImportError:  # the knowledge base package predates constant_name
-
-    def constant_name(name: str) -> str:
-        """The relational constant of a KB class: ``"LivingRoom"`` → ``"livingroom"``."""
-        return re.sub(r"[^0-9a-z_]", "", name.lower())
-
+except ImportError:  # a knowledge-base package that does not re-export it
+    from wrra.kb.names import constant_name
 
 __all__ = ["SituationInference"]
 
@@ -291,6 +286,11 @@ class SituationInference:
     def doors_seen(self) -> tuple[str, ...]:
         """The doors the door camera sees now, sorted."""
         return self._doors_seen
+
+    @property
+    def map_builder(self) -> MapBuilder:
+        """The live, mutable map of the episode (read it; perception updates it)."""
+        return self._require_map()
 
     @property
     def semantic_map(self) -> SemanticMap:
