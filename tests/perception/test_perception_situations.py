@@ -252,3 +252,15 @@ def test_object_changing_class_is_an_error(inference: SituationInference) -> Non
     with pytest.raises(PerceptionError, match=r"'bed2'.*both"):
         inference.update(EXPLORE, result(seen=[obj("bed2", "Bed"), obj("bed2", "Sofa")]))
     assert inference.objects() == (("sofa1", "Sofa"),)
+
+
+def test_pickling_keeps_the_episode(inference: SituationInference) -> None:
+    import pickle
+
+    inference.reset(percept([SOFA], doors=["d1"], at_door="d1"))
+    copy = pickle.loads(pickle.dumps(inference))
+    assert copy.situation == inference.situation
+    s = copy.update(go_next("p2"), result(crossed="d1"))
+    assert s == S("inUnknownRoom()")
+    assert copy.current_place == "p2"
+    assert inference.current_place == "p1"
