@@ -1,0 +1,158 @@
+"""The settings of the two-level SARSA learner, as one frozen dataclass."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass, fields
+from typing import Any
+
+from wrra.errors import ConfigError
+
+__all__ = ["GROUNDING_RULES", "POLICY_FORMS", "SarsaConfig"]
+
+POLICY_FORMS = ("softmax", "epsilon_soft")
+GROUNDING_RULES = ("uniform", "ground_values")
+
+
+@dataclass(frozen=True)
+class SarsaConfig:
+    """Settings of :class:`~wrra.relational.sarsa.TwoLevelSarsa`.
+
+    The paper (§2.2, after Koga et al.) fixes the structure: SARSA at two levels
+    from the same experience, a stochastic abstract policy derived from Q_ab, and
+    grounding of the chosen abstract behavior. The values below and the mixing
+    schedule are ours; each is documented with its reason.
+
+    Raises:
+        ConfigError: a value of the wrong type or out of range (the message names
+            the field).
+    """
+
+    alpha: float = 0.5
+    """Step size of the ground table Q_g, in (0, 1]. Large because behaviors are
+    nearly deterministic at the ground level."""
+
+    alpha_abstract: float = 0.2
+    """Step size of the abstract table Q_ab, in (0, 1]. Smaller than ``alpha``: an
+    abstract situation aggregates ground situations with different outcomes."""
+
+    gamma: float = 0.95
+    """Discount factor, in [0, 1]."""
+
+    epsilon: float = 0.2
+    """Initial exploration rate of the ε-greedy choice on Q_g, in [0, 1]."""
+
+    epsilon_decay: float = 0.98
+    """Per-episode factor on ε, in (0, 1]: ε_e = max(epsilon_min, epsilon·decay^e)
+    after e episodes learned by this agent."""
+
+    epsilon_min: float = 0.01
+    """Floor of the decayed ε, in [0, epsilon]."""
+
+    policy_form: str = "softmax"
+    """How π_ab(σ, ·) is derived from Q_ab over the abstract behaviors valid in s:
+    ``"softmax"`` (∝ exp(Q_ab/temperature)) or ``"epsilon_soft"`` (1 − ε_ab on the
+    greedy behaviors, ε_ab spread uniformly)."""
+
+    temperature: float = 0.5
+    """Softmax temperature of π_ab, > 0. Lower is greedier."""
+
+    abstract_epsilon: float = 0.1
+    """ε_ab of the ε-soft π_ab, in [0, 1]."""
+
+    kappa: float = 10.0
+    """Mixing schedule (ours): in a ground situation s visited n(s) times while
+    learning, the action comes from π_ab with probability kappa / (kappa + n(s)),
+    else ε-greedily from Q_g. So unseen situations follow the abstract policy, and
+    the ground table takes over as it gains experience. ``0`` never uses π_ab
+    (ground SARSA acting, two-level learning); ``math.inf`` always does."""
+
+    transfer_kappa: float = 20.0
+    """Blending of a starting (transferred) abstract policy π_0 with the learned
+    one (ours): in σ after m(σ) abstract updates in this learner,
+    π_ab = β·π_0 + (1 − β)·π_Q with β = transfer_kappa / (transfer_kappa + m(σ)).
+    Where π_0 has no opinion on σ, π_ab = π_Q. ``math.inf`` keeps π_0 forever."""
+
+    grounding: str = "uniform"
+    """How an abstract behavior α chosen from π_ab becomes a ground one:
+    ``"uniform"`` among its valid groundings (the paper's random choice of a door),
+    or ``"ground_values"``: the grounding with the highest Q_g (ties uniform)."""
+
+    q_init: float = 0.0
+    """Initial Q_g value of unseen pairs. With negative step rewards, 0 is
+    optimistic and drives ground exploration."""
+
+    q_abstract_init: float = 0.0
+    """Initial Q_ab value of unseen pairs."""
+
+    use_abstract: bool = True
+    """False gives plain ground SARSA (no Q_ab, no π_ab), for comparison."""
+
+    seed: int = 0
+    """Seed of the learner's generator and the base of the env reset seeds (episode
+    i resets with ``seed + i`` unless ``learn`` is given seeds)."""
+
+    def __post_init__(self) -> None:
+        def fail(name: str, why: str) -> ConfigError:
+            return ConfigError(f"SarsaConfig.{name} = {getattr(self, name)!r}: {why}")
+
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.type in ("float", float):
+                if isinstance(value, bool) or not isinstance(value, int | float):
+                    raise fail(f.name, "expected a number")
+                if math.isnan(value):
+                    raise fail(f.name, "is NaN")
+        if not isinstance(self.use_abstract, bool):
+            raise fail("use_abstract", "expected True or False")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise fail("seed", "expected a non-negative integer")
+
+        def in_range(name: str, lo: float, hi: float, lo_open: bool = False) -> None:
+            v = getattr(self, name)
+            if not (lo < v <= hi if lo_open else lo <= v <= hi):
+                left = "(" if lo_open else "["
+                raise fail(name, f"must be in {left}{lo}, {hi}]")
+
+        in_range("alpha", 0.0, 1.0, lo_open=True)
+        in_range("alpha_abstract", 0.0, 1.0, lo_open=True)
+        in_range("gamma", 0.0, 1.0)
+        in_range("epsilon", 0.0, 1.0)
+        in_range("epsilon_decay", 0.0, 1.0, lo_open=True)
+        in_range("epsilon_min", 0.0, self.epsilon)
+        in_range("abstract_epsilon", 0.0, 1.0)
+        if self.policy_form not in POLICY_FORMS:
+            raise fail("policy_form", f"expected one of {', '.join(POLICY_FORMS)}")
+        if self.grounding not in GROUNDING_RULES:
+            raise fail("grounding", f"expected one of {', '.join(GROUNDING_RULES)}")
+        if not (0.0 < self.temperature < math.inf):
+            raise fail("temperature", "must be positive and finite")
+        for name in ("kappa", "transfer_kappa"):
+            if getattr(self, name) < 0.0:
+                raise fail(name, "must be >= 0 (math.inf allowed)")
+        for name in ("q_init", "q_abstract_init"):
+            if not math.isfinite(getattr(self, name)):
+                raise fail(name, "must be finite")
+
+    def to_dict(self) -> dict[str, Any]:
+        """The fields as a JSON-friendly dict (infinite kappas as the string "inf")."""
+        return {k: ("inf" if v == math.inf else v) for k, v in asdict(self).items()}
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> SarsaConfig:
+        """Build from a mapping, e.g. read from JSON; "inf" is accepted for kappas.
+
+        Raises:
+            ConfigError: an unknown field or a bad value.
+        """
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(data) - known)
+        if unknown:
+            names = ", ".join(sorted(known))
+            raise ConfigError(f"SarsaConfig: unknown field(s) {', '.join(unknown)}; known: {names}")
+        values = dict(data)
+        for name in ("kappa", "transfer_kappa"):
+            if values.get(name) == "inf":
+                values[name] = math.inf
+        return cls(**values)
