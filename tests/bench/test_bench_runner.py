@@ -1,0 +1,110 @@
+"""Tasks run serially, on local processes and on a local Ray give the same results."""
+
+from __future__ import annotations
+
+import sys
+
+import pytest
+from _bench_runner_tasks import Spec, make_rows, not_rows
+
+from wrra.bench.runner import MissingExtraError, collect_rows, failures, run_tasks
+from wrra.errors import ConfigError
+
+# Later tasks finish first on two workers, yet results must come back in task order.
+TASKS = [Spec("m", seed, delay=0.3 if seed == 0 else 0.0) for seed in range(4)]
+
+
+def expected(tasks):
+    """The rows computed directly, task by task."""
+    return [make_rows(t) for t in tasks]
+
+
+@pytest.mark.parametrize("backend", ["serial", "loky"])
+def test_backends_return_every_tasks_rows_in_task_order(backend):
+    results = run_tasks(make_rows, TASKS, jobs=2, backend=backend, progress=False)
+    assert [r.task for r in results] == TASKS
+    assert [list(r.rows) for r in results] == expected(TASKS)
+    assert all(r.ok and r.error is None for r in results)
+
+
+def test_loky_and_serial_give_the_same_rows():
+    serial = run_tasks(make_rows, TASKS, backend="serial", progress=False)
+    loky = run_tasks(make_rows, TASKS, jobs=2, backend="loky", progress=False)
+    assert collect_rows(serial) == collect_rows(loky)
+    assert len(collect_rows(loky)) == 3 * len(TASKS)
+
+
+@pytest.mark.parametrize("backend", ["serial", "loky"])
+def test_a_failing_task_is_reported_while_the_others_finish(backend):
+    tasks = [Spec("m", 0), Spec("m", 1, fail=True), Spec("m", 2)]
+    results = run_tasks(make_rows, tasks, jobs=2, backend=backend, progress=False)
+    (failed,) = failures(results)
+    assert failed is results[1]
+    assert failed.error == "RuntimeError: boom on seed 1"
+    assert "make_rows" in failed.traceback
+    assert failed.rows == ()
+    assert "seed=1" in failed.describe() and "boom on seed 1" in failed.describe()
+    assert collect_rows(results) == make_rows(tasks[0]) + make_rows(tasks[2])
+
+
+def test_rows_of_the_wrong_type_are_a_task_error():
+    (result,) = run_tasks(not_rows, [Spec("m", 0)], backend="serial", progress=False)
+    assert result.error.startswith("TypeError: 'not_rows' returned a dict at position 0")
+
+
+def test_progress_bar_counts_runs(capsys):
+    run_tasks(make_rows, TASKS[1:], backend="serial", progress=True, description="bench")
+    err = capsys.readouterr().err
+    assert "bench" in err and "3/3" in err
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"backend": "dask"}, "backend must be one of serial, loky, ray"),
+        ({"jobs": 0}, "jobs must be a positive integer or -1"),
+        ({"jobs": 2.0}, "jobs must be"),
+    ],
+)
+def test_bad_settings_are_rejected(kwargs, match):
+    with pytest.raises(ConfigError, match=match):
+        run_tasks(make_rows, TASKS, progress=False, **kwargs)
+
+
+def test_unpicklable_functions_and_tasks_are_rejected_before_running():
+    calls = []
+
+    def local(task):
+        calls.append(task)
+        return []
+
+    with pytest.raises(ConfigError, match="fn must be a module-level function"):
+        run_tasks(local, TASKS, jobs=2, progress=False)
+    with pytest.raises(ConfigError, match=r"task 1 \(.*\) cannot be pickled"):
+        run_tasks(make_rows, [TASKS[0], lambda: 0], jobs=2, progress=False)
+    assert calls == []
+    # In process nothing needs pickling.
+    assert len(run_tasks(local, TASKS, backend="serial", progress=False)) == len(TASKS)
+
+
+def test_ray_backend_names_the_extra_when_ray_is_missing(monkeypatch):
+    monkeypatch.setitem(sys.modules, "ray", None)  # makes `import ray` fail
+    with pytest.raises(MissingExtraError, match=r"wrra\[ray\]"):
+        run_tasks(make_rows, TASKS, backend="ray", progress=False)
+
+
+def test_ray_backend_on_a_local_two_cpu_ray(monkeypatch):
+    ray = pytest.importorskip("ray")
+    monkeypatch.delenv("RAY_ADDRESS", raising=False)
+    assert not ray.is_initialized()
+    tasks = [Spec("m", 0, delay=0.3), Spec("m", 1, fail=True), Spec("m", 2)]
+    try:
+        results = run_tasks(make_rows, tasks, jobs=2, backend="ray", progress=False)
+        assert not ray.is_initialized()  # the local Ray it started is shut down
+    finally:
+        if ray.is_initialized():
+            ray.shutdown()
+    assert [r.task for r in results] == tasks
+    assert results[1].error == "RuntimeError: boom on seed 1"
+    assert list(results[0].rows) == make_rows(tasks[0])
+    assert list(results[2].rows) == make_rows(tasks[2])
