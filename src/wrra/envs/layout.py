@@ -96,7 +96,7 @@ class ConceptSource(Protocol):
     @property
     def objects(self) -> tuple[str, ...]: ...
 
-    def resolve(self, obj: str) -> str: ...
+    def resolve(self, obj: str) -> object: ...
 
 
 @dataclass(frozen=True, slots=True)
@@ -660,7 +660,9 @@ def _check_room_class(kb: ConceptSource, cls: str, path: str) -> None:
     if cls in kb.rooms:
         return
     try:
+        # The KB answers with the class it backs off to (a str or a record with .used).
         resolved = kb.resolve(cls)
+        resolved = getattr(resolved, "used", resolved)
     except UnknownConceptError:
         resolved = None
     if resolved not in kb.rooms:
