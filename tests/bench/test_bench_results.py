@@ -196,16 +196,31 @@ def test_missing_or_unknown_csv_columns_are_reported(tmp_path):
         read_rows(path)
 
 
-def test_a_malformed_json_row_names_file_row_and_column(tmp_path):
+def test_a_malformed_json_row_names_file_line_and_column(tmp_path):
+    path = write_json(ROWS, tmp_path / "results.json")
+    lines = path.read_text().splitlines()
+    # {, format, version, settings, columns, "rows": [ -> row 1 is on line 8
+    assert '"episode": 1' in lines[7]
+    lines[7] = lines[7].replace('"success": true', '"success": "yes"')
+    path.write_text("\n".join(lines))
+    with pytest.raises(
+        ResultsFormatError, match=r"results.json: line 8 \(row 1\), column 'success'"
+    ):
+        read_rows(path)
+
+
+def test_json_errors_find_the_line_in_any_layout(tmp_path):
     path = write_json(ROWS, tmp_path / "results.json")
     data = json.loads(path.read_text())
-    data["rows"][1]["success"] = "yes"
-    path.write_text(json.dumps(data))
-    with pytest.raises(ResultsFormatError, match=r"results.json: row 1, column 'success'"):
+    data["rows"][1]["ticks"] = -3
+    # indent=2: 5 lines of header, 14 column names, "]," and "rows": [ take lines 1-21,
+    # each row object then takes 16 lines, so row 1 opens on line 38.
+    path.write_text(json.dumps(data, indent=2))
+    with pytest.raises(ResultsFormatError, match=r"line 38 \(row 1\), column 'ticks'.*>= 0"):
         read_rows(path)
     del data["rows"][1]["success"]
     path.write_text(json.dumps(data))
-    with pytest.raises(ResultsFormatError, match=r"row 1: missing column\(s\) success"):
+    with pytest.raises(ResultsFormatError, match=r"line 1 \(row 1\): missing column\(s\) success"):
         read_rows(path)
 
 
@@ -323,3 +338,13 @@ def test_summary_markdown_has_one_row_per_method_and_a_legend(tmp_path):
     assert "∞ (1/2 reached)" in never
     assert "minus that of `scratch`" in text
     assert "last 2 episodes" in text
+
+
+def test_csv_lines_count_quoted_cells_that_span_lines(tmp_path):
+    rows = [replace(ROWS[0], method="two\nlines"), ROWS[1]]
+    path = write_csv(rows, tmp_path / "r.csv")
+    assert read_rows(path) == rows
+    text = path.read_text().replace(",true,", ",maybe,")  # row 1's success, on line 4
+    path.write_text(text)
+    with pytest.raises(ResultsFormatError, match=r"line 4, column 'success'"):
+        read_rows(path)

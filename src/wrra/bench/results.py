@@ -304,31 +304,79 @@ def _read_csv(path: Path) -> list[EpisodeRow]:
         header = next(reader, None)
         if header is None:
             raise ResultsFormatError(f"{path}: line 1: the file is empty (no header)")
-        _check_columns(path, "line 1", header)
+        try:
+            _check_columns(header)
+        except ResultsFormatError as exc:
+            raise ResultsFormatError(f"{path}: line 1: {exc}") from None
         rows = []
+        end = reader.line_num
         for record in reader:
-            line = reader.line_num
+            # A quoted cell may span lines: report the line the record starts on.
+            line, end = end + 1, reader.line_num
             if not record:
                 continue
-            if len(record) != len(header):
-                raise ResultsFormatError(
-                    f"{path}: line {line}: {len(record)} fields, expected {len(header)}"
-                )
-            values = {}
-            for column, text in zip(header, record, strict=True):
-                try:
-                    values[column] = _parse_csv_cell(column, text)
-                except ValueError as exc:
-                    raise ResultsFormatError(
-                        f"{path}: line {line}, column {column!r}: {exc}"
-                    ) from None
-            rows.append(_row(path, f"line {line}", values))
+            try:
+                if len(record) != len(header):
+                    raise ResultsFormatError(f"{len(record)} fields, expected {len(header)}")
+                values = {}
+                for column, text in zip(header, record, strict=True):
+                    try:
+                        values[column] = _parse_csv_cell(column, text)
+                    except ValueError as exc:
+                        raise ResultsFormatError(f"column {column!r}: {exc}") from None
+                rows.append(_row(values))
+            except ResultsFormatError as exc:
+                raise ResultsFormatError(f"{path}: line {line}{_sep(exc)}{exc}") from None
     return rows
 
 
-def _read_json(path: Path) -> list[EpisodeRow]:
+def _json_row_lines(text: str) -> list[int]:
+    """The line on which each element of the top-level ``"rows"`` array starts.
+
+    ``json.loads`` keeps no positions, so the top-level object is walked with
+    ``raw_decode``; any surprise yields ``[]`` and messages then give the row only.
+    """
+    decoder = json.JSONDecoder()
+    ws = " \t\n\r"
+
+    def skip(i: int) -> int:
+        while i < len(text) and text[i] in ws:
+            i += 1
+        return i
+
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
+        i = skip(0)
+        if text[i] != "{":
+            return []
+        i = skip(i + 1)
+        while text[i] != "}":
+            key, i = decoder.raw_decode(text, i)
+            i = skip(i)
+            if text[i] != ":":
+                return []
+            i = skip(i + 1)
+            if key == "rows" and text[i] == "[":
+                lines, i = [], skip(i + 1)
+                while text[i] != "]":
+                    lines.append(text.count("\n", 0, i) + 1)
+                    _, i = decoder.raw_decode(text, i)
+                    i = skip(i)
+                    if text[i] == ",":
+                        i = skip(i + 1)
+                return lines
+            _, i = decoder.raw_decode(text, i)
+            i = skip(i)
+            if text[i] == ",":
+                i = skip(i + 1)
+    except (IndexError, ValueError):
+        pass
+    return []
+
+
+def _read_json(path: Path) -> list[EpisodeRow]:
+    text = path.read_text(encoding="utf-8")
+    try:
+        data = json.loads(text)
     except json.JSONDecodeError as exc:
         raise ResultsFormatError(f"{path}: line {exc.lineno}: invalid JSON: {exc.msg}") from None
     if not isinstance(data, dict) or data.get("format") != RESULTS_FORMAT:
@@ -340,23 +388,32 @@ def _read_json(path: Path) -> list[EpisodeRow]:
     records = data.get("rows")
     if not isinstance(records, list):
         raise ResultsFormatError(f"{path}: 'rows' must be a list")
+    lines: list[int] | None = None
     rows = []
     for i, record in enumerate(records):
-        # json.loads keeps no positions; the writer puts row i on line i + header lines.
-        where = f"row {i}"
-        if not isinstance(record, dict):
-            raise ResultsFormatError(f"{path}: {where}: expected an object, got {record!r}")
-        _check_columns(path, where, list(record))
-        values = dict(record)
-        for column in _FLOAT_COLUMNS:
-            # JSON writes 1.0 as 1; accept integers where a float is expected.
-            if isinstance(values[column], int) and not isinstance(values[column], bool):
-                values[column] = float(values[column])
-        rows.append(_row(path, where, values))
+        try:
+            if not isinstance(record, dict):
+                raise ResultsFormatError(f"expected an object, got {record!r}")
+            _check_columns(record)
+            values = dict(record)
+            for column in _FLOAT_COLUMNS:
+                # JSON writes 1.0 as 1; accept integers where a float is expected.
+                if isinstance(values[column], int) and not isinstance(values[column], bool):
+                    values[column] = float(values[column])
+            rows.append(_row(values))
+        except ResultsFormatError as exc:
+            lines = _json_row_lines(text) if lines is None else lines
+            where = f"line {lines[i]} (row {i})" if i < len(lines) else f"row {i}"
+            raise ResultsFormatError(f"{path}: {where}{_sep(exc)}{exc}") from None
     return rows
 
 
-def _check_columns(path: Path, where: str, columns: Sequence[str]) -> None:
+def _sep(exc: ResultsFormatError) -> str:
+    return ", " if str(exc).startswith("column ") else ": "
+
+
+def _check_columns(columns: Iterable[str]) -> None:
+    columns = list(columns)
     missing = [c for c in COLUMNS if c not in columns]
     extra = [c for c in columns if c not in COLUMNS]
     if missing or extra:
@@ -365,16 +422,13 @@ def _check_columns(path: Path, where: str, columns: Sequence[str]) -> None:
             parts.append(f"missing column(s) {', '.join(missing)}")
         if extra:
             parts.append(f"unknown column(s) {', '.join(extra)}")
-        raise ResultsFormatError(f"{path}: {where}: {'; '.join(parts)}")
+        raise ResultsFormatError("; ".join(parts))
 
 
-def _row(path: Path, where: str, values: Mapping[str, Any]) -> EpisodeRow:
+def _row(values: Mapping[str, Any]) -> EpisodeRow:
+    """Validate every cell (messages start with ``column 'name'``) and build the row."""
     for column in COLUMNS:
-        try:
-            _check(column, values[column])
-        except ResultsFormatError as exc:
-            detail = str(exc).split(": ", 1)[1]
-            raise ResultsFormatError(f"{path}: {where}, column {column!r}: {detail}") from None
+        _check(column, values[column])
     return EpisodeRow.from_dict(values)
 
 
