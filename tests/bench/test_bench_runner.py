@@ -47,6 +47,12 @@ def test_a_failing_task_is_reported_while_the_others_finish(backend):
     assert collect_rows(results) == make_rows(tasks[0]) + make_rows(tasks[2])
 
 
+@pytest.mark.parametrize("backend", ["serial", "loky", "ray"])
+def test_no_tasks_give_no_results_without_starting_workers(backend, monkeypatch):
+    monkeypatch.setitem(sys.modules, "ray", None)  # Ray must not even be imported
+    assert run_tasks(make_rows, [], jobs=2, backend=backend, progress=False) == []
+
+
 def test_rows_of_the_wrong_type_are_a_task_error():
     (result,) = run_tasks(not_rows, [Spec("m", 0)], backend="serial", progress=False)
     assert result.error.startswith("TypeError: 'not_rows' returned a dict at position 0")

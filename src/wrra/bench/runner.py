@@ -147,6 +147,8 @@ def run_tasks(
     tasks = list(tasks)
     if jobs == -1:
         jobs = os.cpu_count() or 1
+    if not tasks:
+        return []
     if backend != "serial":
         _check_picklable(fn, tasks)
 
