@@ -6,7 +6,7 @@ list. ``fn`` must be a module-level function so that worker processes can import
 A task that raises is caught and reported in its :class:`TaskResult`; the other tasks
 still run, and results come back in task order whatever order they finished in.
 
->>> results = run_tasks(_no_rows, [1, 2], backend="serial", progress=False)
+>>> results = run_tasks(lambda task: [], [1, 2], backend="serial", progress=False)
 >>> [(r.task, r.ok, r.rows) for r in results]
 [(1, True, ()), (2, True, ())]
 """
@@ -101,11 +101,6 @@ def _execute(fn: TaskFn, index: int, task: Any) -> _Outcome:
         error = f"{type(exc).__name__}: {exc}"
         return index, (), error, traceback.format_exc(), time.perf_counter() - start
     return index, rows, None, None, time.perf_counter() - start
-
-
-def _no_rows(task: Any) -> list[EpisodeRow]:
-    """A task function that produces nothing (for examples and overhead measurements)."""
-    return []
 
 
 def run_tasks(
