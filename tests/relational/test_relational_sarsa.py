@@ -1,0 +1,317 @@
+"""Two-level SARSA on the fake relational env: exact updates, learning, transfer."""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import pytest
+from fake_env import FakeRelationalEnv, chain_env, house_env
+
+from wrra.errors import ConfigError
+from wrra.relational import (
+    AbstractPolicy,
+    Atom,
+    PaperPolicy,
+    SarsaConfig,
+    Situation,
+    TwoLevelSarsa,
+)
+
+P = Situation.parse
+A = Atom.parse
+FIND = A("findDoor()")
+A_SIT = P("inRoom(r1) ∧ nonTargetRoom(r1) ∧ seeNoDoors()")
+B_SIT = P("inRoom(r2) ∧ nonTargetRoom(r2) ∧ seeNoDoors()")
+OPTIMAL = [A("findDoor()"), A("goToDoor(c1)"), A("goToNextPlace(p1)")]
+
+
+# --- exact values ---------------------------------------------------------------
+
+
+def test_exact_q_values_after_two_episodes() -> None:
+    env = chain_env()
+    config = SarsaConfig(alpha=0.5, alpha_abstract=0.25, gamma=0.9, kappa=math.inf, seed=7)
+    agent = TwoLevelSarsa(config)
+    records = agent.learn(env, 2, progress=False)
+    # By hand. Episode 1: Q_g(a) = 0.5·(-1) = -0.5, Q_g(b) = 0.5·10 = 5;
+    # a and b share σ, so Q_ab = 0.25·(-1) = -0.25, then -0.25 + 0.25·(10 + 0.25) = 2.3125.
+    # Episode 2: Q_g(a) = -0.5 + 0.5·(-1 + 0.9·5 + 0.5) = 1.5, Q_g(b) = 5 + 0.5·5 = 7.5;
+    # Q_ab = 2.3125 + 0.25·(-1 + 0.9·2.3125 - 2.3125) = 2.0046875,
+    # then 2.0046875 + 0.25·(10 - 2.0046875) = 4.003515625.
+    assert agent.q_value(A_SIT, FIND) == 1.5
+    assert agent.q_value(B_SIT, FIND) == 7.5
+    assert agent.q_abstract_value(A_SIT, FIND) == 4.003515625
+    assert agent.q_abstract_value(B_SIT, FIND) == 4.003515625
+    assert agent.visits(A_SIT) == 2 and agent.visits(B_SIT) == 2
+    assert env.reset_seeds == [7, 8]
+    for i, r in enumerate(records):
+        assert (r.episode, r.seed, r.episode_return, r.success) == (i, 7 + i, 9.0, True)
+        assert (r.behaviors, r.ticks, r.path_length) == (2, 14, 1.0)
+        assert (r.n_abstract, r.n_ground, r.levels) == (2, 0, "aa")
+        assert r.actions == (FIND, FIND)
+    sigma = P("inRoom(X) ∧ nonTargetRoom(X) ∧ seeNoDoors()")
+    assert agent.q_abstract_table() == {sigma: {FIND: 4.003515625}}
+
+
+def test_ground_sarsa_alone_has_no_abstract_table() -> None:
+    agent = TwoLevelSarsa(SarsaConfig(alpha=0.5, gamma=0.9, use_abstract=False))
+    records = agent.learn(chain_env(), 2, progress=False)
+    assert agent.q_value(A_SIT, FIND) == 1.5
+    assert agent.q_value(B_SIT, FIND) == 7.5
+    assert agent.q_abstract_table() == {}
+    assert [r.levels for r in records] == ["gg", "gg"]
+    with pytest.raises(ConfigError, match="use_abstract"):
+        agent.abstract_policy()
+
+
+def test_truncation_bootstraps_and_is_not_a_success() -> None:
+    env = chain_env()
+    env.max_steps = 1
+    config = SarsaConfig(alpha=0.5, alpha_abstract=0.25, gamma=0.9, kappa=math.inf)
+    agent = TwoLevelSarsa(config)
+    records = agent.learn(env, 2, progress=False)
+    # Q_g(b) stays 0: Q_g(a) = -0.5, then -0.5 + 0.5·(-1 + 0 + 0.5) = -0.75.
+    # Q_ab bootstraps from its own σ: -0.25, then -0.25 + 0.25·(-1 + 0.9·(-0.25) + 0.25).
+    assert agent.q_value(A_SIT, FIND) == -0.75
+    assert agent.q_value(B_SIT, FIND) == 0.0
+    assert agent.q_abstract_value(A_SIT, FIND) == pytest.approx(-0.49375, abs=1e-15)
+    assert [(r.truncated, r.success, r.behaviors, r.levels) for r in records] == [
+        (True, False, 1, "a")
+    ] * 2
+    assert agent.visits(B_SIT) == 0  # the bootstrap action was never executed
+
+
+# --- policies of the learner ------------------------------------------------------
+
+DOORS = P("inRoom(hall) ∧ seeNonVisitedDoor(d1) ∧ seeNonVisitedDoor(d2)")
+DOOR_VALID = [A("findDoor()"), A("goToDoor(d1)"), A("goToDoor(d2)")]
+SIGMA_DOORS = P("inRoom(X) ∧ seeNonVisitedDoor(Y) ∧ seeNonVisitedDoor(Z)")
+
+
+def test_softmax_and_epsilon_soft_abstract_policies() -> None:
+    q = {SIGMA_DOORS: {A("goToDoor(Y)"): 1.0, FIND: 0.0}}
+    soft = TwoLevelSarsa(SarsaConfig(kappa=math.inf, temperature=0.5), q_abstract=q)
+    p_door = math.exp(2.0) / (math.exp(2.0) + 1.0)
+    probs = soft.probabilities(DOORS, DOOR_VALID)
+    assert probs == pytest.approx(
+        {DOOR_VALID[0]: 1 - p_door, DOOR_VALID[1]: p_door / 2, DOOR_VALID[2]: p_door / 2}
+    )
+    config = SarsaConfig(kappa=math.inf, policy_form="epsilon_soft", abstract_epsilon=0.2)
+    eps = TwoLevelSarsa(config, q_abstract=q)
+    assert eps.probabilities(DOORS, DOOR_VALID) == pytest.approx(
+        {DOOR_VALID[0]: 0.1, DOOR_VALID[1]: 0.45, DOOR_VALID[2]: 0.45}
+    )
+
+
+def test_a_starting_policy_is_blended_with_the_learned_one() -> None:
+    start = AbstractPolicy({SIGMA_DOORS: {FIND: 1.0}})
+    q = {SIGMA_DOORS: {A("goToDoor(Y)"): 1.0, FIND: 0.0}}
+    kept = TwoLevelSarsa(SarsaConfig(kappa=math.inf), abstract_policy=start, q_abstract=q)
+    assert kept.probabilities(DOORS, DOOR_VALID)[FIND] == pytest.approx(1.0)
+    ignored = TwoLevelSarsa(
+        SarsaConfig(kappa=math.inf, transfer_kappa=0.0), abstract_policy=start, q_abstract=q
+    )
+    p_door = math.exp(2.0) / (math.exp(2.0) + 1.0)
+    assert ignored.probabilities(DOORS, DOOR_VALID)[FIND] == pytest.approx(1 - p_door)
+
+
+def test_mixing_schedule_moves_from_abstract_to_ground() -> None:
+    agent = TwoLevelSarsa(SarsaConfig(kappa=1.0, seed=2))
+    records = agent.learn(chain_env(), 200, progress=False)
+    assert records[0].levels == "aa"  # n(s) = 0: π_ab acts with probability 1
+    late = "".join(r.levels for r in records[100:])
+    # P(abstract) = 1 / (1 + n) with n >= 100 here
+    assert late.count("a") / len(late) < 0.05
+    never = TwoLevelSarsa(SarsaConfig(kappa=0.0)).learn(chain_env(), 3, progress=False)
+    assert {r.levels for r in never} == {"gg"}
+
+
+def doors_env() -> FakeRelationalEnv:
+    """Two interchangeable doors: d1 leads to the goal, d2 to a trap."""
+    return FakeRelationalEnv(
+        {"s": DOORS, "goal": P("inTargetRoom()"), "trap": P("inRoom(bathroom)")},
+        {"s": {A("goToDoor(d1)"): ("goal", 10.0), A("goToDoor(d2)"): ("trap", -5.0)}},
+        start="s",
+        outcomes={"goal": True, "trap": False},
+    )
+
+
+def test_grounding_rules() -> None:
+    by_values = TwoLevelSarsa(SarsaConfig(kappa=math.inf, grounding="ground_values", seed=1))
+    records = by_values.learn(doors_env(), 60, progress=False)
+    assert all(r.success for r in records[-20:])
+    uniform = TwoLevelSarsa(SarsaConfig(kappa=math.inf, grounding="uniform", seed=1))
+    rate = sum(r.success for r in uniform.learn(doors_env(), 400, progress=False)) / 400
+    assert 0.4 < rate < 0.6  # one abstract behavior, two groundings picked uniformly
+
+
+# --- learning and transfer --------------------------------------------------------
+
+
+@pytest.mark.parametrize("use_abstract", [True, False])
+def test_learns_the_optimal_policy_of_a_tiny_mdp(use_abstract: bool) -> None:
+    env = house_env("c1", "c2", "p1")
+    agent = TwoLevelSarsa(SarsaConfig(seed=0, use_abstract=use_abstract))
+    agent.learn(env, 300, progress=False)
+    (record,) = agent.evaluate(env, 1)
+    assert list(record.actions) == OPTIMAL
+    assert record.episode_return == 8.0 and record.success
+    s1 = env.situations["s1"]
+    valid = sorted(env.transitions["s1"], key=str)
+    assert agent.act(s1, valid, greedy=True) == A("goToDoor(c1)")
+
+
+def test_transfer_to_a_renamed_house(tmp_path: Path) -> None:
+    source = TwoLevelSarsa(SarsaConfig(seed=0))
+    source.learn(house_env("c1", "c2", "p1"), 300, progress=False)
+    policy_path, q_path = tmp_path / "policy.json", tmp_path / "q.json"
+    source.save(policy_path, q_path)
+    policy = AbstractPolicy.load(policy_path)
+    sigma1 = P(
+        "inRoom(X) ∧ nonTargetRoom(X) ∧ seeDoors() ∧ notAllDoorsVisited() ∧ "
+        "seeNonVisitedDoor(Y) ∧ seeVisitedDoor(Z)"
+    )
+    row = policy.row(sigma1)
+    assert row is not None and max(row, key=row.__getitem__) == A("goToDoor(Y)")
+
+    # the unseen house: other constants, and the good door now sorts last
+    target = house_env("k9", "k7", "q5")
+    transferred, scratch = 0, 0
+    for seed in range(20):
+        agent = TwoLevelSarsa.from_transfer(SarsaConfig(seed=seed), policy_path, q_path)
+        assert agent.sizes["q_ground"] == 0
+        transferred += agent.learn(target, 1, progress=False)[0].success
+        fresh = TwoLevelSarsa(SarsaConfig(seed=seed))
+        scratch += fresh.learn(target, 1, progress=False)[0].success
+    assert transferred >= 18
+    assert scratch < transferred
+
+
+def test_the_paper_policy_as_a_starting_policy() -> None:
+    env = house_env("k9", "k7", "q5")
+    wins = 0
+    for seed in range(10):
+        agent = TwoLevelSarsa(SarsaConfig(seed=seed), abstract_policy=PaperPolicy())
+        (record,) = agent.learn(env, 1, progress=False)
+        wins += record.success and list(record.actions) == [
+            A("findDoor()"),
+            A("goToDoor(k9)"),
+            A("goToNextPlace(q5)"),
+        ]
+    assert wins == 10
+
+
+def test_exported_policy_covers_what_was_met() -> None:
+    agent = TwoLevelSarsa(SarsaConfig(seed=0))
+    agent.learn(house_env("c1", "c2", "p1"), 30, progress=False)
+    policy = agent.abstract_policy()
+    assert len(policy) == 3  # s0, s1, s2 have three different abstractions
+    assert policy.metadata["episodes"] == 30
+    for row in policy.table.values():
+        assert sum(row.values()) == pytest.approx(1.0)
+
+
+# --- running episodes -------------------------------------------------------------
+
+
+def test_same_seed_same_run_and_learning_continues_across_calls() -> None:
+    def run(split: bool) -> list:
+        agent = TwoLevelSarsa(SarsaConfig(seed=11))
+        env = house_env("c1", "c2", "p1")
+        if split:
+            return agent.learn(env, 20, progress=False) + agent.learn(env, 20, progress=False)
+        return agent.learn(env, 40, progress=False)
+
+    assert run(True) == run(False)
+    assert [r.episode for r in run(True)] == list(range(40))
+    assert [r.seed for r in run(True)][-1] == 11 + 39
+
+
+def test_callback_stops_and_reset_seeds_are_used() -> None:
+    env = chain_env()
+    agent = TwoLevelSarsa()
+    seen = []
+    records = agent.learn(
+        env,
+        5,
+        callback=lambda r: seen.append(r.seed) or len(seen) < 2,
+        progress=False,
+        reset_seeds=[40, 41, 42, 43, 44],
+    )
+    assert len(records) == 2 and seen == [40, 41] and env.reset_seeds == [40, 41]
+    with pytest.raises(ValueError, match="reset_seeds has 1 seeds for 2 episodes"):
+        agent.learn(env, 2, reset_seeds=[1], progress=False)
+
+
+def test_evaluate_does_not_learn() -> None:
+    env = house_env("c1", "c2", "p1")
+    agent = TwoLevelSarsa(SarsaConfig(seed=0))
+    agent.learn(env, 10, progress=False)
+    before = (agent.q_abstract_table(), agent.sizes["q_ground"], agent.episodes_done)
+    q_before = agent.q_value(env.situations["s1"], A("goToDoor(c1)"))
+    records = agent.evaluate(env, 3, greedy=False)
+    assert [r.episode for r in records] == [0, 1, 2]
+    assert (agent.q_abstract_table(), agent.sizes["q_ground"], agent.episodes_done) == before
+    assert agent.q_value(env.situations["s1"], A("goToDoor(c1)")) == q_before
+
+
+def test_progress_bar_with_and_without_tqdm(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    records = TwoLevelSarsa().learn(chain_env(), 3, progress=True)
+    assert len(records) == 3
+    assert "learn" in capsys.readouterr().err
+    monkeypatch.setitem(sys.modules, "tqdm.auto", None)  # import now fails
+    records = TwoLevelSarsa().learn(chain_env(), 3, progress=True)
+    assert len(records) == 3
+    assert capsys.readouterr().err == ""
+
+
+def test_act_records_the_level() -> None:
+    agent = TwoLevelSarsa(SarsaConfig(kappa=0.0))
+    assert agent.act(DOORS, DOOR_VALID) in DOOR_VALID
+    assert agent.last_level == "ground"
+    agent = TwoLevelSarsa(SarsaConfig(kappa=math.inf))
+    agent.act(DOORS, DOOR_VALID, greedy=True)
+    assert agent.last_level == "abstract"
+
+
+class _BadEnv(FakeRelationalEnv):
+    def __init__(self, mode: str) -> None:
+        env = chain_env()
+        super().__init__(env.situations, env.transitions, "a", env.outcomes)
+        self.mode = mode
+
+    def reset(self, *, seed=None, options=None):
+        obs, info = super().reset(seed=seed)
+        if self.mode == "observation":
+            return str(obs), info
+        if self.mode == "no valid":
+            del info["valid_behaviors"]
+        if self.mode == "empty":
+            info["valid_behaviors"] = []
+        return obs, info
+
+
+@pytest.mark.parametrize(
+    ("mode", "error", "problem"),
+    [
+        ("observation", TypeError, "observations must be Situations"),
+        ("no valid", ValueError, "valid_behaviors"),
+        ("empty", ValueError, "no valid behavior in"),
+    ],
+)
+def test_env_errors(mode: str, error: type[Exception], problem: str) -> None:
+    with pytest.raises(error, match=problem):
+        TwoLevelSarsa().learn(_BadEnv(mode), 1, progress=False)
+
+
+def test_construction_errors() -> None:
+    with pytest.raises(ConfigError, match="use_abstract"):
+        TwoLevelSarsa(SarsaConfig(use_abstract=False), abstract_policy=PaperPolicy())
+    with pytest.raises(TypeError, match="abstract_probabilities"):
+        TwoLevelSarsa(abstract_policy=object())  # type: ignore[arg-type]
+    with pytest.raises(RuntimeError, match="begin"):
+        TwoLevelSarsa().observe(0.0, A_SIT, [FIND], False)
