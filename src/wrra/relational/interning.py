@@ -89,8 +89,9 @@ class Interner:
         self._abstract_situations = _Table()
         self._abstract_behaviors = _Table()
         self._sigma_of: list[int] = []
-        # situation -> (valid behaviors as given, Choices); usually one entry each
-        self._choices: dict[Situation, list[tuple[Sequence[Atom], Choices]]] = {}
+        # atoms of a situation -> [(valid behaviors as given, Choices)], usually one.
+        # Keyed by the frozenset: its hash is cached in C, a Situation's is not.
+        self._choices: dict[frozenset[Atom], list[tuple[Sequence[Atom], Choices]]] = {}
         self._n_choices = 0
 
     # ids ------------------------------------------------------------------
@@ -167,7 +168,10 @@ class Interner:
         Raises:
             TypeError: ``situation`` is not a Situation or a behavior not an Atom.
         """
-        entries = self._choices.get(situation)
+        try:
+            entries = self._choices.get(situation.atoms)
+        except AttributeError:
+            entries = None
         if entries is not None:
             for seen, found in entries:
                 if seen is valid_behaviors or seen == valid_behaviors:
@@ -204,5 +208,5 @@ class Interner:
         # A copy of the same type: a list the env mutates later must not match, and
         # list == tuple is never true.
         kept = valid_behaviors if isinstance(valid_behaviors, tuple) else list(valid_behaviors)
-        self._choices.setdefault(situation, []).append((kept, record))
+        self._choices.setdefault(situation.atoms, []).append((kept, record))
         return record

@@ -117,6 +117,14 @@ class TwoLevelSarsa:
         self._buf: list[float] = []
         self._pos = 0
         self._epsilon = config.epsilon
+        # Hot-path copies of the (frozen) config: attribute lookups cost per step.
+        self._alpha = config.alpha
+        self._alpha_abstract = config.alpha_abstract
+        self._gamma = config.gamma
+        self._q_init = config.q_init
+        self._q_abstract_init = config.q_abstract_init
+        self._kappa = config.kappa
+        self._use_abstract = config.use_abstract
         self._current: tuple[Choices, int] | None = None
         self._trace: list[tuple[Atom, bool]] = []
         self.episodes_done = 0
@@ -216,13 +224,28 @@ class TwoLevelSarsa:
 
     def _choose_ground(self, c: Choices, greedy: bool) -> int:
         keys = c.keys
-        if not greedy and self._epsilon > 0.0 and self._u() < self._epsilon:
-            return int(self._u() * len(keys))
-        if len(keys) == 1:
+        n = len(keys)
+        eps = self._epsilon
+        if not greedy and eps > 0.0 and self._u() < eps:
+            return int(self._u() * n)
+        if n == 1:
             return 0
-        qg = self._qg
-        init = self.config.q_init
-        return self._pick([qg.get(k, init) for k in keys])
+        get = self._qg.get
+        init = self._q_init
+        # One pass for the maximum; ties (common while Q_g is young) get a second.
+        best = get(keys[0], init)
+        pos = 0
+        tied = False
+        for i in range(1, n):
+            v = get(keys[i], init)
+            if v > best:
+                best, pos, tied = v, i, False
+            elif v == best:
+                tied = True
+        if not tied:
+            return pos
+        ties = [i for i in range(n) if get(keys[i], init) == best]
+        return ties[int(self._u() * len(ties))]
 
     def _choose_abstract(self, c: Choices, greedy: bool) -> int:
         probs = self._pi(c)
@@ -250,10 +273,16 @@ class TwoLevelSarsa:
         """(position of the chosen behavior in ``c``, whether π_ab chose it)."""
         if not c.behaviors:
             raise ValueError(f"no valid behavior in {self.interner.situation(c.situation_id)}")
-        if self.config.use_abstract:
-            w = _ratio(self.config.kappa, self._visits.get(c.situation_id, 0))
-            if (w >= 0.5) if greedy else (w >= 1.0 or (w > 0.0 and self._u() < w)):
-                return self._choose_abstract(c, greedy), True
+        if self._use_abstract:
+            kappa = self._kappa
+            if kappa > 0.0:
+                n = self._visits.get(c.situation_id, 0)
+                if greedy:
+                    use = n <= kappa  # kappa / (kappa + n) >= 1/2
+                else:
+                    use = n == 0 or kappa == math.inf or self._u() * (kappa + n) < kappa
+                if use:
+                    return self._choose_abstract(c, greedy), True
         return self._choose_ground(c, greedy), False
 
     # acting ---------------------------------------------------------------
@@ -310,7 +339,8 @@ class TwoLevelSarsa:
     def _commit(self, c: Choices) -> int:
         i, from_abstract = self._choose(c, False)
         sid = c.situation_id
-        self._visits[sid] = self._visits.get(sid, 0) + 1
+        visits = self._visits
+        visits[sid] = visits.get(sid, 0) + 1
         self._current = (c, i)
         self._trace.append((c.behaviors[i], from_abstract))
         self.last_level = "abstract" if from_abstract else "ground"
@@ -330,9 +360,10 @@ class TwoLevelSarsa:
         Raises:
             RuntimeError: no episode is running (call :meth:`begin`).
         """
-        if self._current is None:
+        current = self._current
+        if current is None:
             raise RuntimeError("observe() before begin(): no episode is running")
-        c, i = self._current
+        c, i = current
         if terminated:
             self._update(c, i, reward, None, 0)
             self._end()
@@ -353,25 +384,26 @@ class TwoLevelSarsa:
         self.episodes_done += 1
 
     def _update(self, c: Choices, i: int, r: float, c2: Choices | None, i2: int) -> None:
-        cfg = self.config
         qg = self._qg
+        init = self._q_init
         k = c.keys[i]
-        q = qg.get(k, cfg.q_init)
-        target = r if c2 is None else r + cfg.gamma * qg.get(c2.keys[i2], cfg.q_init)
-        qg[k] = q + cfg.alpha * (target - q)
-        if not cfg.use_abstract:
+        q = qg.get(k, init)
+        target = r if c2 is None else r + self._gamma * qg.get(c2.keys[i2], init)
+        qg[k] = q + self._alpha * (target - q)
+        if not self._use_abstract:
             return
         qab = self._qab
+        init = self._q_abstract_init
         ka = c.abstract_keys[c.abstract_of[i]]
-        qa = qab.get(ka, cfg.q_abstract_init)
+        qa = qab.get(ka, init)
         if c2 is None:
             target = r
         else:
-            nxt = c2.abstract_keys[c2.abstract_of[i2]]
-            target = r + cfg.gamma * qab.get(nxt, cfg.q_abstract_init)
-        qab[ka] = qa + cfg.alpha_abstract * (target - qa)
+            target = r + self._gamma * qab.get(c2.abstract_keys[c2.abstract_of[i2]], init)
+        qab[ka] = qa + self._alpha_abstract * (target - qa)
         sigma = c.abstract_id
-        self._ab_updates[sigma] = self._ab_updates.get(sigma, 0) + 1
+        updates = self._ab_updates
+        updates[sigma] = updates.get(sigma, 0) + 1
 
     # episodes -------------------------------------------------------------
     def learn(
