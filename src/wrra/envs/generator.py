@@ -37,10 +37,10 @@ from wrra.envs.layout import (
     Rect,
     Room,
     Start,
-    _default_kb,
-    _polygons_overlap,
-    _shared_wall,
+    default_kb,
     point_polygon_distance,
+    polygons_overlap,
+    shared_wall,
 )
 from wrra.errors import LayoutError
 
@@ -172,7 +172,7 @@ def generate_layout(
         raise LayoutError(
             f"rooms: expected an integer from {MIN_ROOMS} to {MAX_ROOMS}, got {rooms!r}"
         )
-    kb = _default_kb() if kb is None else kb
+    kb = default_kb() if kb is None else kb
     rng = np.random.default_rng(np.random.SeedSequence([_FAMILY_KEYS[family], int(seed)]))
     n = int(rng.integers(MIN_ROOMS, MAX_ROOMS + 1)) if rooms is None else int(rooms)
     name = f"{family}-{int(seed)}" + ("" if rooms is None else f"-r{int(rooms)}")
@@ -189,7 +189,7 @@ def family_layouts(
     family: str, n: int, start: int = 0, kb: ConceptSource | None = None
 ) -> tuple[HouseLayout, ...]:
     """The houses of seeds ``start, start + 1, ..., start + n - 1`` of a family."""
-    kb = _default_kb() if kb is None else kb
+    kb = default_kb() if kb is None else kb
     return tuple(generate_layout(s, family=family, kb=kb) for s in range(start, start + n))
 
 
@@ -276,7 +276,7 @@ def _grid_plan(rng: np.random.Generator, n: int) -> _Plan:
 
 def _mergeable(a: Rect, b: Rect) -> bool:
     """True when the two rectangles share a whole edge, so their union is a rectangle."""
-    wall = _shared_wall(a, b)
+    wall = shared_wall(a, b)
     if wall is None:
         return False
     if wall[0] == "x":
@@ -288,7 +288,7 @@ def _adjacency(rects: list[Rect]) -> tuple[tuple[int, int], ...]:
     out = []
     for i in range(len(rects)):
         for j in range(i + 1, len(rects)):
-            wall = _shared_wall(rects[i], rects[j])
+            wall = shared_wall(rects[i], rects[j])
             if wall is not None and wall[3] - wall[2] >= _MIN_SIDE - 1e-9:
                 out.append((i, j))
     return tuple(out)
@@ -353,7 +353,7 @@ def _place_doors(
 ) -> list[Door]:
     doors = []
     for k, (a, b) in enumerate(edges):
-        wall = _shared_wall(plan.rects[a], plan.rects[b])
+        wall = shared_wall(plan.rects[a], plan.rects[b])
         assert wall is not None
         axis, c, lo, hi = wall
         width = float(rng.choice(_DOOR_WIDTHS))
@@ -423,7 +423,7 @@ def _furnish(
             grown = HouseObject(
                 "", cls, room.id, pose, (fp[0] + 2 * _GAP, fp[1] + 2 * _GAP)
             ).corners()
-            if any(_polygons_overlap(grown, other.corners()) for other in placed):
+            if any(polygons_overlap(grown, other.corners()) for other in placed):
                 continue
             placed.append(obj)
             break

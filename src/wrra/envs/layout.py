@@ -47,6 +47,7 @@ __all__ = [
     "PASS_DISTANCE",
     "ROBOT_RADIUS",
     "WALL_THICKNESS",
+    "ConceptSource",
     "Door",
     "HouseLayout",
     "HouseObject",
@@ -54,6 +55,10 @@ __all__ = [
     "Rect",
     "Room",
     "Start",
+    "default_kb",
+    "point_polygon_distance",
+    "polygons_overlap",
+    "shared_wall",
 ]
 
 #: Walls are this thick (metres), centred on the room rectangles' edges.
@@ -304,7 +309,7 @@ class HouseLayout:
         Raises:
             LayoutError: at the first fault, naming its JSON path.
         """
-        _validate(self, _default_kb() if kb is None else kb)
+        _validate(self, default_kb() if kb is None else kb)
         return self
 
     # -- lookups ---------------------------------------------------------------
@@ -358,7 +363,7 @@ class HouseLayout:
     def door_normal(self, door_id: str, room_id: str) -> tuple[float, float]:
         """The unit normal of the door's wall pointing into ``room_id``."""
         a, b = self._door_rooms(door_id, room_id)
-        wall = _shared_wall(self.room(a).rect, self.room(b).rect)
+        wall = shared_wall(self.room(a).rect, self.room(b).rect)
         if wall is None:
             raise LayoutError(f"door {door_id!r}: rooms {a!r} and {b!r} share no wall")
         axis, coord, _, _ = wall
@@ -378,7 +383,7 @@ class HouseLayout:
     def door_segment(self, door_id: str) -> Segment:
         """The two end points of the door's gap on its wall."""
         d = self.door(door_id)
-        wall = _shared_wall(self.room(d.rooms[0]).rect, self.room(d.rooms[1]).rect)
+        wall = shared_wall(self.room(d.rooms[0]).rect, self.room(d.rooms[1]).rect)
         if wall is None:
             raise LayoutError(
                 f"door {door_id!r}: rooms {d.rooms[0]!r} and {d.rooms[1]!r} share no wall"
@@ -556,7 +561,7 @@ def _dumps(data: Mapping[str, Any]) -> str:
 # -- geometry ------------------------------------------------------------------
 
 
-def _shared_wall(a: Rect, b: Rect) -> tuple[str, float, float, float] | None:
+def shared_wall(a: Rect, b: Rect) -> tuple[str, float, float, float] | None:
     """The wall two rectangles share: ``(axis, coordinate, lo, hi)`` or ``None``.
 
     ``axis == "x"`` is the vertical line ``x = coordinate`` spanning ``y`` in
@@ -602,7 +607,7 @@ def _subtract(
     return out
 
 
-def _polygons_overlap(p: Sequence[Point], q: Sequence[Point]) -> bool:
+def polygons_overlap(p: Sequence[Point], q: Sequence[Point]) -> bool:
     """Separating-axis test for convex polygons; touching edges do not overlap."""
     for poly in (p, q):
         n = len(poly)
@@ -645,7 +650,8 @@ def point_polygon_distance(px: float, py: float, poly: Sequence[Point]) -> float
 # -- validation ------------------------------------------------------------------
 
 
-def _default_kb() -> ConceptSource:
+def default_kb() -> ConceptSource:
+    """The shipped knowledge base, :meth:`wrra.kb.OmicsKB.load` (cached there)."""
     from wrra.kb import OmicsKB  # the KB is loaded (and cached) only when needed
 
     return OmicsKB.load()
@@ -743,7 +749,7 @@ def _validate(layout: HouseLayout, kb: ConceptSource) -> None:
                 f"door {d.id!r} is {d.width:g} m wide; the robot needs at least "
                 f"{MIN_DOOR_WIDTH:g} m",
             )
-        wall = _shared_wall(
+        wall = shared_wall(
             layout.rooms[index[d.rooms[0]]].rect, layout.rooms[index[d.rooms[1]]].rect
         )
         if wall is None:
@@ -789,7 +795,7 @@ def _validate(layout: HouseLayout, kb: ConceptSource) -> None:
                 f"(walls are {WALL_THICKNESS:g} m thick)",
             )
         for k in range(i):
-            if layout.objects[k].room == o.room and _polygons_overlap(polys[i], polys[k]):
+            if layout.objects[k].room == o.room and polygons_overlap(polys[i], polys[k]):
                 raise _fail(
                     p, f"object {o.id!r} overlaps object {layout.objects[k].id!r} (objects[{k}])"
                 )
