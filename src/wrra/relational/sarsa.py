@@ -445,7 +445,8 @@ class TwoLevelSarsa:
         """Run ``episodes`` episodes without learning (greedy by default).
 
         Episode i resets with ``config.seed + i`` unless ``reset_seeds`` is given;
-        records are numbered from 0.
+        records are numbered from 0. With ``greedy=False`` actions are sampled as in
+        learning, with the current ε.
         """
         seeds = self._seeds(episodes, reset_seeds, 0)
         return self._run(env, seeds, False, greedy, None, progress, "evaluate")
