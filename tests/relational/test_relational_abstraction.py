@@ -242,3 +242,26 @@ def test_groundings_are_exactly_the_behaviors_with_that_abstraction(
         if A(behavior).arity and abstract_behavior(b, s) == alpha
     ] or [A(behavior)]
     assert list(grounding(alpha, s)) == sorted(same, key=str)
+
+
+def test_ties_refinement_cannot_split_are_searched() -> None:
+    # Every term has one successor and one predecessor, so colour refinement leaves
+    # a 3-cycle and a 2-cycle in one cell; the result must not depend on which term
+    # sorts first (here in the 3-cycle, there in the 2-cycle).
+    s = P("conn(a, b) ∧ conn(b, c) ∧ conn(c, a) ∧ conn(d, e) ∧ conn(e, d)")
+    t = P("conn(x, y) ∧ conn(y, z) ∧ conn(z, x) ∧ conn(a, b) ∧ conn(b, a)")
+    assert abstract(s) == abstract(t)
+
+
+@st.composite
+def permutation_graphs(draw: st.DrawFn) -> Situation:
+    """conn(v, π(v)) for a random permutation π: isomorphic iff same cycle type."""
+    nodes = ("a", "b", "c", "d", "e", "f")[: draw(st.integers(1, 6))]
+    image = draw(st.permutations(nodes))
+    return Situation(frozenset(Atom("conn", (v, w)) for v, w in zip(nodes, image, strict=True)))
+
+
+@settings(max_examples=100)
+@given(permutation_graphs(), permutation_graphs())
+def test_phi_on_graphs_refinement_cannot_split(s: Situation, t: Situation) -> None:
+    assert (abstract(s) == abstract(t)) == _isomorphic(s, t)
