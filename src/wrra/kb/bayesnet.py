@@ -13,14 +13,36 @@ its functions.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 
 import numpy as np
 
-__all__ = ["ROOM_NODE", "build_network", "query_posterior", "room_node_name"]
+__all__ = [
+    "ROOM_NODE",
+    "build_network",
+    "query_posterior",
+    "room_node_name",
+    "variable_elimination",
+]
 
 #: Name of the room variable (``Room_`` if an object class is itself called ``Room``).
 ROOM_NODE = "Room"
+
+
+def _import_pgmpy():
+    # pgmpy 1.1 warns about its own deprecated modules while importing itself.
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FutureWarning)
+        from pgmpy.factors.discrete import TabularCPD
+        from pgmpy.inference import VariableElimination
+        from pgmpy.models import DiscreteBayesianNetwork
+    return DiscreteBayesianNetwork, TabularCPD, VariableElimination
+
+
+def variable_elimination(model):
+    """pgmpy's exact-inference engine for ``model``."""
+    return _import_pgmpy()[2](model)
 
 
 def room_node_name(objects: Sequence[str]) -> str:
@@ -46,8 +68,7 @@ def build_network(
         likelihood: ``P̂(o | r)``, shape ``(len(rooms), len(objects))``.
         prior: ``P(r)``, shape ``(len(rooms),)``.
     """
-    from pgmpy.factors.discrete import TabularCPD
-    from pgmpy.models import DiscreteBayesianNetwork
+    DiscreteBayesianNetwork, TabularCPD, _ = _import_pgmpy()
 
     room = room_node_name(objects)
     n_rooms = len(rooms)

@@ -42,7 +42,7 @@ from wrra.kb.names import KNOWROB_OLD, constant_name, local_name
 from wrra.kb.rdf import read_files
 from wrra.kb.results import Resolution, RoomDistribution
 
-__all__ = ["OmicsKB"]
+__all__ = ["OmicsKB", "shipped_files"]
 
 _POSTERIOR_PRIORS = ("uniform", "empirical")
 _BAYES_PRIORS = ("knowrob", "uniform", "empirical")
@@ -141,6 +141,7 @@ class OmicsKB:
         self._compute(table)
         self._resolved: dict[str, tuple[Resolution, int]] = {}
         self._index_of: dict[str, int] = {}
+        self._resolve = self.resolve
         self._answerable: tuple[str, ...] | None = None
         self._networks: dict[str, tuple[object, str]] = {}
         constants: dict[str, list[str]] = {}
@@ -256,14 +257,8 @@ class OmicsKB:
         Repeated calls are cheap: the parsed knowledge base is cached (a failed load
         is not).
         """
-        from wrra._data import data_dir
-
         lam = _check_lam(lam)
-        try:
-            folder = (data_dir() / "omics").resolve()
-        except FileNotFoundError as exc:
-            raise KnowledgeBaseError(str(exc)) from exc
-        return _load_shipped(str(folder), lam)
+        return _load_shipped(os.environ.get("WRRA_DATA"), lam)
 
     # ------------------------------------------------------------------ vocabulary
 
@@ -446,7 +441,7 @@ class OmicsKB:
         _check_choice(prior, _BAYES_PRIORS, "prior")
         j = self._lookup(obj)[1]
         row = self._knowrob_rows[j] if prior != "empirical" else self._empirical_rows[j]
-        return RoomDistribution(dict(zip(self._rooms, row, strict=True)), (obj,), self.resolve)
+        return RoomDistribution(self._rooms, self._room_index, row, 1.0, (obj,), self._resolve)
 
     # ------------------------------------------------------------------ place inference
 
@@ -484,34 +479,48 @@ class OmicsKB:
             raise ValueError("room_posterior needs at least one observed object")
         if engine == "numpy":
             if prior == "uniform":
-                probs = self._product(indices)
+                weights = None
             elif prior == "empirical":
-                probs = self._product(indices, self._empirical_list)
+                weights = self._empirical_list
             else:
                 raise _bad_choice(prior, _POSTERIOR_PRIORS, "prior")
+            if len(indices) == 1:
+                # Single-object posteriors are precomputed.
+                rows = self._uniform_rows if weights is None else self._empirical_rows
+                scores, scale = rows[indices[0]], 1.0
+            else:
+                scores, scale = self._product(indices, weights)
         elif engine == "pgmpy":
             if prior not in _POSTERIOR_PRIORS:
                 raise _bad_choice(prior, _POSTERIOR_PRIORS, "prior")
-            probs = self._posterior_pgmpy(objects, indices, prior)
+            scores, scale = self._posterior_pgmpy(objects, indices, prior), 1.0
         else:
             raise _bad_choice(engine, _ENGINES, "engine")
-        return RoomDistribution(dict(zip(self._rooms, probs, strict=True)), objects, self.resolve)
+        return RoomDistribution(
+            self._rooms, self._room_index, scores, scale, objects, self._resolve
+        )
 
-    def _product(self, indices: list[int], weights: list[float] | None = None) -> Iterable[float]:
-        rows = self._uniform_rows
-        if len(indices) == 1:
-            if weights is None:
-                return rows[indices[0]]
-            return self._empirical_rows[indices[0]]
+    def _product(
+        self, indices: list[int], weights: list[float] | None
+    ) -> tuple[Sequence[float], float]:
         # Π_i of per-object normalised rows ∝ Π_i P̂(o_i | r); the prior enters once.
-        scores = list(map(math.prod, zip(*[rows[j] for j in indices], strict=True)))
+        # Plain float products beat numpy's per-call overhead at this size. Returns
+        # the scores and their normalising factor.
+        rows = self._uniform_rows
+        if len(indices) <= 6:
+            it = iter(indices)
+            scores = rows[next(it)]
+            for j in it:
+                scores = list(map(operator.mul, scores, rows[j]))
+        else:
+            scores = list(map(math.prod, zip(*[rows[j] for j in indices], strict=True)))
         if weights is not None:
             scores = list(map(operator.mul, scores, weights))
         total = sum(scores)
         if total < _TINY:  # many objects: the product underflows, use logs instead
             prior = "uniform" if weights is None else "empirical"
-            return self.room_posterior_vector(indices, prior).tolist()
-        return map((1.0 / total).__mul__, scores)
+            return self.room_posterior_vector(indices, prior).tolist(), 1.0
+        return scores, 1.0 / total
 
     def room_posterior_vector(
         self, object_indices: Sequence[int] | np.ndarray, prior: str = "uniform"
@@ -570,7 +579,7 @@ class OmicsKB:
     def _posterior_pgmpy(
         self, objects: Sequence[str], indices: list[int], prior: str
     ) -> list[float]:
-        from wrra.kb.bayesnet import query_posterior, room_node_name
+        from wrra.kb.bayesnet import query_posterior, room_node_name, variable_elimination
 
         if len(set(indices)) != len(indices):
             used = [self._objects[j] for j in indices]
@@ -581,10 +590,8 @@ class OmicsKB:
             )
         cached = self._networks.get(prior)
         if cached is None:
-            from pgmpy.inference import VariableElimination
-
             network = self.bayesian_network(prior)
-            cached = (VariableElimination(network), room_node_name(self._objects))
+            cached = (variable_elimination(network), room_node_name(self._objects))
             self._networks[prior] = cached
         inference, room = cached
         return query_posterior(inference, room, [self._objects[j] for j in indices], self._rooms)
@@ -616,10 +623,24 @@ def _counts_graph(listing, rooms, objects, table):
     return graph
 
 
-@functools.lru_cache(maxsize=8)
-def _load_shipped(folder: str, lam: float) -> OmicsKB:
+def shipped_files(folder: str | os.PathLike[str] | None = None) -> tuple[Path, ...]:
+    """The knowledge-base files of the shipped home knowledge (``data/omics/``)."""
+    if folder is None:
+        from wrra._data import data_dir
+
+        try:
+            folder = data_dir() / "omics"
+        except FileNotFoundError as exc:
+            raise KnowledgeBaseError(str(exc)) from exc
     path = Path(folder)
     files = sorted(p for p in path.glob("*") if p.suffix.lower() in _SHIPPED_SUFFIXES)
     if not files:
-        raise KnowledgeBaseError(f"{path}: no knowledge-base files (*.rdf, *.ttl) found")
-    return OmicsKB.from_rdf(*files, lam=lam)
+        raise KnowledgeBaseError(f"{path}: no knowledge-base files (*.rdf, *.owl, *.ttl) found")
+    return tuple(files)
+
+
+@functools.lru_cache(maxsize=8)
+def _load_shipped(wrra_data: str | None, lam: float) -> OmicsKB:
+    # Keyed by $WRRA_DATA (which moves the data folder) and λ. lru_cache keeps no
+    # exceptions, so a failed load is retried on the next call.
+    return OmicsKB.from_rdf(*shipped_files(), lam=lam)

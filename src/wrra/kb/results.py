@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 
 __all__ = ["Resolution", "RoomDistribution"]
@@ -33,23 +33,30 @@ class RoomDistribution(Mapping[str, float]):
     """An immutable ``{room: probability}`` mapping that also says how it was answered.
 
     It behaves like a read-only dict in the knowledge base's room order (``kb.rooms``)
-    and compares equal to a dict with the same items.
+    and compares equal to a dict with the same items. Probabilities are stored as
+    scores times one normalising factor, so building one costs no per-room work.
 
     Attributes:
         objects: The queried object classes, as given.
         resolutions: One :class:`Resolution` per queried object, in query order
-            (worked out on first access: place inference rarely asks).
+            (worked out on first access).
     """
 
-    __slots__ = ("_objects", "_probs", "_resolutions", "_resolver")
+    __slots__ = ("_index", "_objects", "_resolutions", "_resolver", "_rooms", "_scale", "_scores")
 
     def __init__(
         self,
-        probs: dict[str, float],
+        rooms: tuple[str, ...],
+        index: Mapping[str, int],
+        scores: Sequence[float],
+        scale: float,
         objects: tuple[str, ...],
         resolver: Callable[[str], Resolution],
     ) -> None:
-        self._probs = probs
+        self._rooms = rooms
+        self._index = index
+        self._scores = scores
+        self._scale = scale
         self._objects = objects
         self._resolver = resolver
         self._resolutions: tuple[Resolution, ...] | None = None
@@ -65,25 +72,30 @@ class RoomDistribution(Mapping[str, float]):
         return self._resolutions
 
     def __getitem__(self, room: str) -> float:
-        return self._probs[room]
+        return self._scores[self._index[room]] * self._scale
 
     def __iter__(self) -> Iterator[str]:
-        return iter(self._probs)
+        return iter(self._rooms)
 
     def __len__(self) -> int:
-        return len(self._probs)
+        return len(self._rooms)
 
     def __contains__(self, room: object) -> bool:
-        return room in self._probs
+        return room in self._index
 
     def __repr__(self) -> str:
-        return f"RoomDistribution({self._probs!r})"
+        return f"RoomDistribution({self.as_dict()!r})"
+
+    def probabilities(self) -> list[float]:
+        """The probabilities in room order."""
+        scale = self._scale
+        return [s * scale for s in self._scores]
 
     @property
     def most_likely(self) -> str:
         """The most probable room; ties go to the room listed first (``kb.rooms``)."""
-        probs = self._probs
-        return max(probs, key=probs.__getitem__)
+        scores = self._scores
+        return self._rooms[max(range(len(scores)), key=scores.__getitem__)]
 
     @property
     def backed_off(self) -> bool:
@@ -92,4 +104,4 @@ class RoomDistribution(Mapping[str, float]):
 
     def as_dict(self) -> dict[str, float]:
         """A fresh plain dict of the probabilities."""
-        return dict(self._probs)
+        return dict(zip(self._rooms, self.probabilities(), strict=True))
