@@ -29,14 +29,19 @@ from wrra.relational.policy import (
 )
 from wrra.relational.records import EpisodeRecord
 from wrra.relational.sarsa import TwoLevelSarsa
+from wrra.relational.spaces import BehaviorSpace, SituationSpace
+from wrra.relational.wrappers import AbstractSituations, FlatFeatures
 
 __all__ = [
     "PAPER_RULES",
     "AbstractPolicy",
+    "AbstractSituations",
     "AbstractionError",
     "Atom",
+    "BehaviorSpace",
     "Choices",
     "EpisodeRecord",
+    "FlatFeatures",
     "Interner",
     "PaperPolicy",
     "Policy",
@@ -44,6 +49,7 @@ __all__ = [
     "Rule",
     "SarsaConfig",
     "Situation",
+    "SituationSpace",
     "TwoLevelSarsa",
     "abstract",
     "abstract_behavior",

@@ -58,15 +58,25 @@ class Atom:
 
     predicate: str
     args: tuple[str, ...] = ()
+    # Atoms key every Q table and situation set: hash once, not on every lookup.
+    _hash: int = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.args, tuple):
             object.__setattr__(self, "args", tuple(self.args))
-        if not _NAME.fullmatch(self.predicate):
+        if not isinstance(self.predicate, str) or not _NAME.fullmatch(self.predicate):
             raise ValueError(f"atom predicate {self.predicate!r} is not a name")
         for i, arg in enumerate(self.args):
             if not isinstance(arg, str) or not _NAME.fullmatch(arg):
                 raise ValueError(f"argument {i} of {self.predicate} is not a name: {arg!r}")
+        object.__setattr__(self, "_hash", hash((self.predicate, self.args)))
+
+    def __hash__(self) -> int:
+        return self._hash
+
+    def __reduce__(self):
+        # String hashes differ between processes, so rebuild rather than restore _hash.
+        return (Atom, (self.predicate, self.args))
 
     def sort_key(self) -> tuple[int, str, tuple[str, ...]]:
         """Canonical order: the paper's predicate order, then name and arguments."""
