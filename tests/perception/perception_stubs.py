@@ -75,9 +75,11 @@ def result(
     crossed: str | None = None,
     before: Sequence[ObjectDetection] = (),
     final_objects: Sequence[ObjectDetection] = (),
+    outcome: Outcome = Outcome.SUCCEEDED,
+    doors_during: Sequence[str] = (),
 ) -> BehaviorResult:
     return BehaviorResult(
-        Outcome.SUCCEEDED,
+        outcome,
         ticks=10,
         seconds=1.0,
         path_length=0.5,
@@ -85,4 +87,5 @@ def result(
         percept=percept(final_objects, doors, at_door),
         crossed_door=crossed,
         objects_seen_before_crossing=tuple(before),
+        doors_seen=tuple(sorted(doors_during)),
     )

@@ -94,7 +94,8 @@ def test_random_walk_matches_ground_truth(house, data) -> None:
             expected.add(Atom("seeDoors") if seen_doors else Atom("seeNoDoors"))
             for d in seen_doors:
                 expected.add(Atom("seeVisitedDoor" if d in crossed else "seeNonVisitedDoor", (d,)))
-            all_visited = known_doors[room] and known_doors[room] <= crossed
+            # Only a place whose doors were surveyed (here: explored) can have them all.
+            all_visited = room in explored and known_doors[room] and known_doors[room] <= crossed
             expected.add(Atom("allDoorsVisited" if all_visited else "notAllDoorsVisited"))
         room_atoms = {
             a for a in atoms if a.predicate in ("inRoom", "nonTargetRoom", "inUnknownRoom")

@@ -7,6 +7,7 @@ from perception_stubs import TableKB, obj, percept, result
 
 from wrra.errors import UnknownConceptError
 from wrra.perception import PerceptionError, SituationInference
+from wrra.perception.detections import Outcome
 from wrra.relational.logic import Atom, Situation
 
 FIND = Atom("findDoor")
@@ -70,14 +71,17 @@ def test_explored_flag_is_per_place(inference: SituationInference) -> None:
     assert not inference.is_explored()
 
 
-def test_all_doors_visited_after_returning(inference: SituationInference) -> None:
+def test_all_doors_visited_only_after_a_survey(inference: SituationInference) -> None:
     inference.reset(percept([SOFA], doors=["d1"], at_door="d1"))
     inference.update(go_next("p2"), result(crossed="d1", seen=[BED], doors=["d1"]))
-    # In p2 the only known door is d1, which has just been passed.
+    # In p2 the only door known is d1, just passed; nobody has looked for others yet.
     assert inference.situation == S(
-        "inRoom(bedroom) ∧ nonTargetRoom(bedroom) ∧ seeDoors() ∧ allDoorsVisited()"
+        "inRoom(bedroom) ∧ nonTargetRoom(bedroom) ∧ seeDoors() ∧ notAllDoorsVisited()"
         " ∧ seeVisitedDoor(d1)"
     )
+    s = inference.update(Atom("exploration"), result(doors=[], doors_during=["d1"]))
+    # Looked around: d1 is the only door, and it is visited.
+    assert s == S("inRoom(bedroom) ∧ nonTargetRoom(bedroom) ∧ seeNoDoors() ∧ allDoorsVisited()")
     s = inference.update(go_to("d1"), result(doors=["d1"], at_door="d1"))
     # Beyond d1 from p2 is p1, known from the crossing: no new place.
     assert s == S(
@@ -88,10 +92,23 @@ def test_all_doors_visited_after_returning(inference: SituationInference) -> Non
     s = inference.update(go_next("p1"), result(crossed="d1", doors=["d1"]))
     assert inference.current_place == "p1"
     assert s == S(
+        "inRoom(livingroom) ∧ nonTargetRoom(livingroom) ∧ seeDoors() ∧ notAllDoorsVisited()"
+        " ∧ seeVisitedDoor(d1)"
+    )
+    # A findDoor that searched in vain is a survey too.
+    s = inference.update(Atom("findDoor"), result(doors=["d1"], outcome=Outcome.FAILED))
+    assert s == S(
         "inRoom(livingroom) ∧ nonTargetRoom(livingroom) ∧ seeDoors() ∧ allDoorsVisited()"
         " ∧ seeVisitedDoor(d1)"
     )
     assert [p.id for p in inference.semantic_map.places] == ["p1", "p2"]
+
+
+def test_doors_seen_during_a_behavior_become_known(inference: SituationInference) -> None:
+    inference.reset(percept([SOFA]))
+    s = inference.update(Atom("exploration"), result(doors=[], doors_during=["d1", "d2"]))
+    assert inference.known_doors() == frozenset({"d1", "d2"})
+    assert "notAllDoorsVisited()" in s
 
 
 def test_known_unvisited_door_not_seen_now_keeps_notalldoorsvisited(

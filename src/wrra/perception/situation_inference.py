@@ -23,9 +23,12 @@ Vocabulary, for the current place ``P``:
   otherwise ``nonTargetRoom(r)`` plus the door atoms.
 * Door atoms: ``seeDoors()`` if the door camera sees a door now, else
   ``seeNoDoors()``; ``seeNonVisitedDoor(d)`` / ``seeVisitedDoor(d)`` for each door
-  ``d`` seen now; ``notAllDoorsVisited()`` if ``P`` has no known door (a door ever
-  seen while in ``P``) or some known door of ``P`` is unvisited, else
-  ``allDoorsVisited()``; and, if the robot is at a door ``d`` it sees now,
+  ``d`` seen now; ``allDoorsVisited()`` if ``P``'s doors have been surveyed (an
+  ``exploration()`` ran in ``P``, or a ``findDoor()`` there searched in vain), ``P``
+  has a known door (one ever seen while in ``P``, also during a behavior) and every
+  known door of ``P`` is visited, else ``notAllDoorsVisited()`` — so a robot that
+  entered through a door and has not looked around yet does not take that one
+  door for all of them; and, if the robot is at a door ``d`` it sees now,
   ``seeNextPlace(q)`` with ``q`` the place beyond ``d``: the known one if ``d`` was
   passed (or looked through) from ``P`` before, else a new place id reserved now
   and used when the robot then passes ``d``.
@@ -112,6 +115,7 @@ class SituationInference:
         self._valid: tuple[Atom, ...] = ()
         self._doors_seen: tuple[str, ...] = ()
         self._snapshot: SemanticMap | None = None
+        self._surveyed: set[str] = set()  # places whose doors have been looked for
 
     # -- episode ------------------------------------------------------------------
 
@@ -120,6 +124,7 @@ class SituationInference:
         for ``p1``."""
         self._check_objects(percept.objects, against_map=False)
         self._map = MapBuilder(self._inference)
+        self._surveyed = set()
         self._place = self._map.new_place()
         self._map.enter(self._place)
         for detection in percept.objects:
@@ -161,8 +166,13 @@ class SituationInference:
             self._place = beyond
         for detection in (*result.objects_seen, *percept.objects):
             m.add_object(self._place, detection)
+        for seen in result.doors_seen:
+            m.see_door(self._place, seen)
         if behavior.predicate == EXPLORATION.predicate and not behavior.args:
             m.mark_explored(self._place)
+            self._surveyed.add(self._place)
+        elif behavior == FIND_DOOR and not result.succeeded:
+            self._surveyed.add(self._place)
         return self._perceive(percept)
 
     def _check_objects(
@@ -234,10 +244,10 @@ class SituationInference:
             visited = m.door_visited(door)
             atoms.append(_atom("seeVisitedDoor" if visited else "seeNonVisitedDoor", door))
         known = m.known_doors(place)
-        if not known or not all(m.door_visited(d) for d in known):
-            atoms.append(NOT_ALL_DOORS_VISITED)
-        else:
+        if place in self._surveyed and known and all(m.door_visited(d) for d in known):
             atoms.append(ALL_DOORS_VISITED)
+        else:
+            atoms.append(NOT_ALL_DOORS_VISITED)
         door = percept.at_door
         if door is not None and door in doors_seen:
             beyond = m.beyond(door, place)
