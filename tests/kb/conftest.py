@@ -1,0 +1,22 @@
+"""Fixtures: the tiny hand-made OMICS files of ``kb_files``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from kb_files import TINY_FACTS, knowrob_xml, turtle
+
+
+@pytest.fixture
+def tiny_xml(tmp_path: Path) -> Path:
+    path = tmp_path / "tiny.rdf"
+    path.write_text(knowrob_xml(TINY_FACTS), encoding="utf-8")
+    return path
+
+
+@pytest.fixture
+def tiny_ttl(tmp_path: Path) -> Path:
+    path = tmp_path / "tiny.ttl"
+    path.write_text(turtle(TINY_FACTS), encoding="utf-8")
+    return path
