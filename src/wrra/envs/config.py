@@ -1,0 +1,312 @@
+"""The world's parameters: one frozen, validated value with physical units.
+
+Time step choice: the control tick is ``dt_s = 0.05`` s (20 Hz) with one physics
+sub-step. At the robot's top speed (0.6 m/s) the disc moves 3 cm per step, a tenth of
+the 0.30 m between its centre and a wall's centre line on contact, so contacts are
+found long before the body could cross a 0.10 m wall; the drive goes through a pymunk
+velocity function, so the contact solver corrects every commanded velocity before
+positions are integrated. Cameras and the laser run at 4 Hz (every 5th tick): turning
+at 1.5 rad/s moves the view 0.375 rad per frame, so every direction stays in the
+cameras' 70° and 90° fields of view for at least three frames, and at 0.6 m/s the
+robot moves 15 cm between laser scans, well inside the LLC's 0.45 m slow-down
+distance. These rates keep a tick within 8 bare pymunk steps (see
+``benchmarks/bench_world.py``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, fields
+from typing import Any
+
+from wrra.errors import ConfigError
+
+__all__ = ["WorldConfig"]
+
+_POSITIVE = "> 0"
+_NONNEG = ">= 0"
+_PROB = "in [0, 1]"
+_ANGLE = "in (0, 2*pi]"
+
+
+@dataclass(frozen=True)
+class WorldConfig:
+    """All parameters of the simulated house world (SI units: m, s, rad, kg).
+
+    >>> WorldConfig().replace(laser_beams=31).laser_beams
+    31
+    >>> WorldConfig.from_dict({"laser_beam": 31})
+    Traceback (most recent call last):
+    ...
+    wrra.errors.ConfigError: WorldConfig: unknown field 'laser_beam' (did you mean 'laser_beams'?)
+    """
+
+    # -- physics -------------------------------------------------------------
+    dt_s: float = 0.05
+    """Control tick in seconds: the LLC issues one velocity command per tick."""
+    substeps: int = 1
+    """Physics sub-steps per tick (each ``dt_s / substeps`` seconds)."""
+    solver_iterations: int = 10
+    """Iterations of pymunk's contact solver per step."""
+    collision_slop_m: float = 0.002
+    """Overlap in metres that pymunk tolerates before pushing shapes apart."""
+
+    # -- robot ---------------------------------------------------------------
+    robot_radius_m: float = 0.25
+    """Radius of the disc-shaped wheeled base in metres."""
+    robot_mass_kg: float = 20.0
+    """Mass of the base in kilograms."""
+    max_linear_speed_mps: float = 0.6
+    """Largest forward speed in m/s (unicycle: no sideways motion)."""
+    max_angular_speed_radps: float = 1.5
+    """Largest turning rate in rad/s."""
+    max_linear_accel_mps2: float = 1.0
+    """Largest change of forward speed in m/s²."""
+    max_angular_accel_radps2: float = 4.0
+    """Largest change of turning rate in rad/s²."""
+
+    # -- house ---------------------------------------------------------------
+    wall_thickness_m: float = 0.10
+    """Wall thickness in metres; walls are segments of radius half this, centred on
+    the room rectangles' edges."""
+
+    # -- object cameras --------------------------------------------------------
+    object_camera_offsets_rad: tuple[float, ...] = (0.35, -0.35)
+    """Heading offset in radians of each semantic object camera (one per entry)."""
+    object_camera_fov_rad: float = math.radians(70.0)
+    """Full field of view of each object camera in radians."""
+    object_camera_range_m: float = 6.0
+    """Farthest object centre an object camera reports, in metres."""
+    object_camera_rate_hz: float = 4.0
+    """Object camera frames per simulated second (rounded to whole ticks)."""
+
+    # -- door camera -----------------------------------------------------------
+    door_camera_fov_rad: float = math.radians(90.0)
+    """Full field of view of the door camera in radians, centred on the heading."""
+    door_camera_range_m: float = 8.0
+    """Farthest door centre the door camera reports, in metres."""
+    door_camera_rate_hz: float = 4.0
+    """Door camera frames per simulated second (rounded to whole ticks)."""
+
+    # -- laser and odometer ----------------------------------------------------
+    laser_beams: int = 45
+    """Number of laser beams, evenly spread over the field of view."""
+    laser_fov_rad: float = math.pi
+    """Full field of view of the laser scanner in radians, centred on the heading."""
+    laser_range_m: float = 5.0
+    """Largest range in metres the laser reports (beams that hit nothing read this)."""
+    laser_rate_hz: float = 4.0
+    """Laser scans per simulated second (rounded to whole ticks)."""
+    odometer_rate_hz: float = 10.0
+    """Odometer readings per simulated second (rounded to whole ticks)."""
+
+    # -- noise (all zero / perfect by default) --------------------------------
+    detection_probability: float = 1.0
+    """Probability that a camera reports a visible object or door in one frame."""
+    false_detection_rate: float = 0.0
+    """Expected number of false object detections per object-camera frame (Poisson)."""
+    false_detection_classes: tuple[str, ...] = ()
+    """Object classes a false detection draws from; empty means the knowledge base's
+    object classes (or, without one, the layout's)."""
+    range_noise_m: float = 0.0
+    """Standard deviation in metres of the range of each camera detection."""
+    bearing_noise_rad: float = 0.0
+    """Standard deviation in radians of the bearing of each camera detection."""
+    laser_noise_m: float = 0.0
+    """Standard deviation in metres of each laser range."""
+    odometer_noise_m: float = 0.0
+    """Standard deviation in metres of each odometer position coordinate."""
+    odometer_noise_rad: float = 0.0
+    """Standard deviation in radians of the odometer heading."""
+
+    # -- behaviors (HLC) and control (LLC) -------------------------------------
+    door_front_m: float = 0.7
+    """Distance in metres of a door's front point from its centre, into the room."""
+    pass_depth_m: float = 0.9
+    """Distance in metres beyond the door centre where passing a door ends."""
+    at_door_distance_m: float = 0.25
+    """The robot is at a door when its centre is this close (metres) to the front."""
+    at_door_heading_rad: float = 0.35
+    """... and its heading is within this angle (radians) of facing the door centre."""
+    large_room_m: float = 4.0
+    """exploration() also visits the centre of rooms with a side longer than this (m)."""
+    clearance_m: float = 0.05
+    """Margin in metres the planner keeps between the robot's disc and obstacles."""
+    goal_tolerance_m: float = 0.05
+    """A drive ends when the robot's centre is this close (metres) to its goal."""
+    heading_tolerance_rad: float = 0.03
+    """A turn ends when the heading is this close (radians) to its goal."""
+    stop_distance_m: float = 0.10
+    """The LLC stops when the laser sees an obstacle this close (metres) ahead of the
+    disc's edge in its path."""
+    slow_distance_m: float = 0.45
+    """The LLC slows down linearly from this free distance (metres) ahead."""
+    stuck_s: float = 2.0
+    """A drive fails after this many seconds without 2 cm of progress."""
+    find_door_max_ticks: int = 800
+    """Tick limit of findDoor()."""
+    go_to_door_max_ticks: int = 800
+    """Tick limit of goToDoor(d)."""
+    pass_door_max_ticks: int = 300
+    """Tick limit of goToNextPlace(p) (passing a door)."""
+    explore_max_ticks: int = 800
+    """Tick limit of exploration()."""
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.name in _TUPLE_FIELDS:
+                if isinstance(value, list):
+                    value = tuple(value)
+                    object.__setattr__(self, f.name, value)
+                _check_tuple(f.name, value)
+                continue
+            rule = _RULES[f.name]
+            if f.type == "int" or f.type is int:
+                if not isinstance(value, int) or isinstance(value, bool):
+                    raise ConfigError(f"WorldConfig.{f.name}: expected an integer, got {value!r}")
+            elif not isinstance(value, int | float) or isinstance(value, bool):
+                raise ConfigError(f"WorldConfig.{f.name}: expected a number, got {value!r}")
+            if not math.isfinite(value) or not _ok(rule, value):
+                raise ConfigError(f"WorldConfig.{f.name}: expected a value {rule}, got {value!r}")
+        tick_hz = 1.0 / self.dt_s
+        for name in _RATE_FIELDS:
+            rate = getattr(self, name)
+            if rate > tick_hz * (1 + 1e-9):
+                raise ConfigError(
+                    f"WorldConfig.{name}: {rate} Hz is faster than the control tick "
+                    f"({tick_hz:g} Hz = 1 / dt_s)"
+                )
+        if self.slow_distance_m <= self.stop_distance_m:
+            raise ConfigError(
+                "WorldConfig.slow_distance_m: must be larger than stop_distance_m "
+                f"({self.slow_distance_m} <= {self.stop_distance_m})"
+            )
+
+    # -- construction ----------------------------------------------------------
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> WorldConfig:
+        """Build a config from a mapping of field overrides; unknown keys are errors."""
+        if not isinstance(d, Mapping):
+            raise ConfigError(f"WorldConfig: expected a mapping of fields, got {type(d).__name__}")
+        _check_names(d)
+        return cls(**dict(d))
+
+    def replace(self, **changes: Any) -> WorldConfig:
+        """A copy with some fields changed, validated like a new config."""
+        _check_names(changes)
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The fields as a plain dict (tuples stay tuples)."""
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+    # -- derived values --------------------------------------------------------
+
+    def period_ticks(self, rate_hz: float) -> int:
+        """Ticks between two frames of a sensor running at ``rate_hz``."""
+        return max(1, round(1.0 / (rate_hz * self.dt_s)))
+
+    @property
+    def wall_radius_m(self) -> float:
+        """The radius of the wall segments (half the thickness)."""
+        return self.wall_thickness_m / 2.0
+
+
+_TUPLE_FIELDS = ("object_camera_offsets_rad", "false_detection_classes")
+_RATE_FIELDS = ("object_camera_rate_hz", "door_camera_rate_hz", "laser_rate_hz", "odometer_rate_hz")
+_RULES: dict[str, str] = {
+    "dt_s": _POSITIVE,
+    "substeps": ">= 1",
+    "solver_iterations": ">= 1",
+    "collision_slop_m": _NONNEG,
+    "robot_radius_m": _POSITIVE,
+    "robot_mass_kg": _POSITIVE,
+    "max_linear_speed_mps": _POSITIVE,
+    "max_angular_speed_radps": _POSITIVE,
+    "max_linear_accel_mps2": _POSITIVE,
+    "max_angular_accel_radps2": _POSITIVE,
+    "wall_thickness_m": _POSITIVE,
+    "object_camera_fov_rad": _ANGLE,
+    "object_camera_range_m": _POSITIVE,
+    "object_camera_rate_hz": _POSITIVE,
+    "door_camera_fov_rad": _ANGLE,
+    "door_camera_range_m": _POSITIVE,
+    "door_camera_rate_hz": _POSITIVE,
+    "laser_beams": ">= 1",
+    "laser_fov_rad": _ANGLE,
+    "laser_range_m": _POSITIVE,
+    "laser_rate_hz": _POSITIVE,
+    "odometer_rate_hz": _POSITIVE,
+    "detection_probability": _PROB,
+    "false_detection_rate": _NONNEG,
+    "range_noise_m": _NONNEG,
+    "bearing_noise_rad": _NONNEG,
+    "laser_noise_m": _NONNEG,
+    "odometer_noise_m": _NONNEG,
+    "odometer_noise_rad": _NONNEG,
+    "door_front_m": _POSITIVE,
+    "pass_depth_m": _POSITIVE,
+    "at_door_distance_m": _POSITIVE,
+    "at_door_heading_rad": _POSITIVE,
+    "large_room_m": _POSITIVE,
+    "clearance_m": _NONNEG,
+    "goal_tolerance_m": _POSITIVE,
+    "heading_tolerance_rad": _POSITIVE,
+    "stop_distance_m": _NONNEG,
+    "slow_distance_m": _POSITIVE,
+    "stuck_s": _POSITIVE,
+    "find_door_max_ticks": ">= 1",
+    "go_to_door_max_ticks": ">= 1",
+    "pass_door_max_ticks": ">= 1",
+    "explore_max_ticks": ">= 1",
+}
+
+
+def _ok(rule: str, value: float) -> bool:
+    if rule == _POSITIVE:
+        return value > 0
+    if rule == _NONNEG:
+        return value >= 0
+    if rule == ">= 1":
+        return value >= 1
+    if rule == _PROB:
+        return 0.0 <= value <= 1.0
+    if rule == _ANGLE:
+        return 0.0 < value <= 2.0 * math.pi + 1e-12
+    raise AssertionError(rule)  # pragma: no cover
+
+
+def _check_tuple(name: str, value: object) -> None:
+    if not isinstance(value, tuple):
+        raise ConfigError(f"WorldConfig.{name}: expected a tuple, got {value!r}")
+    if name == "object_camera_offsets_rad":
+        if not value:
+            raise ConfigError(f"WorldConfig.{name}: expected at least one camera")
+        for i, x in enumerate(value):
+            if (
+                not isinstance(x, int | float)
+                or isinstance(x, bool)
+                or not -math.pi <= x <= math.pi
+            ):
+                raise ConfigError(
+                    f"WorldConfig.{name}[{i}]: expected a number in [-pi, pi], got {x!r}"
+                )
+    else:
+        for i, x in enumerate(value):
+            if not isinstance(x, str) or not x:
+                raise ConfigError(f"WorldConfig.{name}[{i}]: expected a class name, got {x!r}")
+
+
+def _check_names(d: Mapping[str, Any]) -> None:
+    import difflib
+
+    known = [f.name for f in fields(WorldConfig)]
+    for key in d:
+        if key not in known:
+            close = difflib.get_close_matches(str(key), known, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise ConfigError(f"WorldConfig: unknown field {key!r}{hint}")

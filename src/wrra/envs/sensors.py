@@ -1,0 +1,279 @@
+"""The robot's sensors: two semantic object cameras, a door camera, a laser scanner
+and an odometer, computed against the static geometry with numpy.
+
+All rays of one frame (laser beams, lines of sight to object footprint points and to
+door markers) go through one vectorized slab test (:func:`wrra.envs.geometry.slab`).
+Every random draw (missed and false detections, noise) comes from the world's
+generator, and none is made when the corresponding noise is off, so the noise-free
+default consumes no randomness.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from wrra.envs.config import WorldConfig
+from wrra.envs.geometry import RoomView, StaticGeometry, hit_times
+from wrra.perception.detections import DoorDetection, ObjectDetection, Pose
+
+__all__ = ["Frame", "SensorSuite", "camera_names"]
+
+_TWO_PI = 2.0 * math.pi
+
+
+def camera_names(offsets: tuple[float, ...]) -> tuple[str, ...]:
+    """Names of the object cameras: ``object_left`` / ``object_right`` / ``object_front``."""
+    names = []
+    for i, off in enumerate(offsets):
+        base = "object_left" if off > 0 else "object_right" if off < 0 else "object_front"
+        names.append(base if base not in names else f"{base}{i}")
+    return tuple(names)
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Frame:
+    """What the sensors due at one instant read; ``None`` for a sensor not read."""
+
+    objects: tuple[ObjectDetection, ...] | None
+    doors: tuple[DoorDetection, ...] | None
+    laser: np.ndarray | None
+
+
+class SensorSuite:
+    """Computes sensor frames for a pose in a room view.
+
+    Args:
+        config: The world's configuration (fields of view, ranges, noise).
+        geometry: The layout's static geometry.
+        false_classes: Object classes a false detection draws from, sorted.
+    """
+
+    def __init__(
+        self, config: WorldConfig, geometry: StaticGeometry, false_classes: tuple[str, ...]
+    ) -> None:
+        self.config = config
+        self.geometry = geometry
+        self.false_classes = false_classes
+        c = config
+        n = c.laser_beams
+        self.laser_angles = (
+            np.zeros(1) if n == 1 else np.linspace(-c.laser_fov_rad / 2, c.laser_fov_rad / 2, n)
+        )
+        self.cam_offsets = np.array(c.object_camera_offsets_rad, dtype=float)
+        # Camera axes in the robot frame (2, C) and laser beams in the robot frame (n, 2).
+        self.cam_axes = np.array([np.cos(self.cam_offsets), np.sin(self.cam_offsets)])
+        self.beam_local = (
+            np.stack([np.cos(self.laser_angles), np.sin(self.laser_angles)], axis=1)
+            * c.laser_range_m
+        )
+        # Forward-looking beams and their directions, for the LLC's corridor check.
+        self.forward = np.flatnonzero(np.abs(self.laser_angles) < math.pi / 2)
+        self.forward_cos = np.cos(self.laser_angles[self.forward])
+        self.forward_sin = np.sin(self.laser_angles[self.forward])
+        self.corridor_half = c.robot_radius_m + c.clearance_m
+        self.object_centers = [(float(o.pose[0]), float(o.pose[1])) for o in geometry.objects]
+        self.cam_names = camera_names(c.object_camera_offsets_rad)
+        self.obj_half_fov = c.object_camera_fov_rad / 2.0
+        self.obj_cos = math.cos(self.obj_half_fov)
+        self.door_cos = math.cos(c.door_camera_fov_rad / 2.0)
+        self.noisy_detection = c.detection_probability < 1.0
+        self._here: tuple[float, float, str] | None = None
+        self._point_clear = np.zeros(0, dtype=np.int8)
+        self._door_clear = np.zeros(0, dtype=np.int8)
+        self.noisy_values = c.range_noise_m > 0 or c.bearing_noise_rad > 0
+
+    # -- frames ----------------------------------------------------------------
+
+    def read(
+        self,
+        view: RoomView,
+        x: float,
+        y: float,
+        th: float,
+        rng: np.random.Generator,
+        *,
+        laser: bool,
+        objects: bool,
+        doors: bool,
+        false_ids: list[int],
+    ) -> Frame:
+        """Read the requested sensors at pose ``(x, y, th)`` in ``view``'s room.
+
+        ``false_ids`` is a one-element counter of false detections so far (their ids
+        are ``false<n>``); it is incremented in place.
+        """
+        c = self.config
+        if (x, y, view.room) != self._here:
+            # Sight lines depend on the position only: while the robot turns in place
+            # each is computed once (1 clear, 0 hidden, -1 not yet known).
+            self._here = (x, y, view.room)
+            self._point_clear = np.full(len(view.points), -1, dtype=np.int8)
+            self._door_clear = np.full(len(view.door_points), -1, dtype=np.int8)
+        # Pass 1 against the room's own walls and furniture: laser beams, sight lines to
+        # this room's objects and to its door markers. Pass 2 against every reachable
+        # box: the beams that left the room and sight lines to other rooms' objects.
+        ct, st = math.cos(th), math.sin(th)
+        origin = np.array((x, y))
+        rays1: list[np.ndarray] = []
+        beams = None
+        n_laser = 0
+        if laser:
+            beams = self.beam_local @ np.array(((ct, st), (-st, ct)))
+            rays1.append(beams)
+            n_laser = len(beams)
+        in_view = cam = rel = loc = far = None
+        if objects and len(view.points):
+            rel = view.points - origin
+            dist = np.hypot(rel[:, 0], rel[:, 1])
+            axes = np.array(((ct, -st), (st, ct))) @ self.cam_axes
+            infov = (rel @ axes >= (dist * self.obj_cos)[:, None]) & (
+                dist <= c.object_camera_range_m
+            )[:, None]
+            in_view = np.flatnonzero(infov.any(axis=1))
+            cam = np.argmax(infov, axis=1)
+            todo = in_view[self._point_clear[in_view] < 0]
+            is_local = view.point_local[todo]
+            loc, far = todo[is_local], todo[~is_local]
+            rays1.append(rel[loc])
+        door_view = door_todo = None
+        if doors and len(view.door_points):
+            drel = view.door_points - origin
+            dist = np.hypot(drel[:, 0], drel[:, 1])
+            proj = drel @ (ct, st)
+            door_view = np.flatnonzero(
+                (proj >= dist * self.door_cos) & (dist <= c.door_camera_range_m)
+            )
+            door_todo = door_view[self._door_clear[door_view] < 0]
+            rays1.append(drel[door_todo])
+        rays = np.concatenate(rays1) if len(rays1) > 1 else rays1[0] if rays1 else np.zeros((0, 2))
+        tt = hit_times(view.local, origin, rays)
+
+        laser_out = None
+        n_escaped = 0
+        rays2: list[np.ndarray] = []
+        if beams is not None:
+            laser_out = tt[:n_laser].min(axis=1, initial=1.0)
+            escaped = np.flatnonzero(laser_out >= 1.0)
+            n_escaped = len(escaped)
+            rays2.append(beams[escaped])
+        if far is not None and len(far):
+            rays2.append(rel[far])
+        n2 = sum(len(r) for r in rays2)
+        tt2 = hit_times(view.reach, origin, np.concatenate(rays2)) if n2 else np.ones((0, 0))
+        if laser_out is not None:
+            if n_escaped:
+                laser_out[escaped] = tt2[:n_escaped].min(axis=1, initial=1.0)
+            laser_out = laser_out * c.laser_range_m
+            if c.laser_noise_m > 0:
+                noise = rng.normal(0.0, c.laser_noise_m, n_laser)
+                laser_out = np.clip(laser_out + noise, 0.0, c.laser_range_m)
+        obj_out: tuple[ObjectDetection, ...] | None = None
+        row = n_laser
+        if objects:
+            seen: dict[int, int] = {}
+            if in_view is not None:
+                for sub, sel, start in ((tt, loc, row), (tt2, far, n_escaped)):
+                    if len(sel):
+                        # A footprint point lies inside its own box: it is in sight
+                        # when that box is the first one its sight line enters.
+                        first = sub[start : start + len(sel)].argmin(axis=1)
+                        self._point_clear[sel] = first == view.point_column[sel]
+                row += len(loc)
+                clear = in_view[self._point_clear[in_view] == 1]
+                owners = view.point_owner[clear].tolist()
+                for owner, k in zip(owners, cam[clear].tolist(), strict=True):
+                    seen[owner] = min(seen.get(owner, k), k)
+            obj_out = self._object_detections(seen, x, y, th, rng, false_ids)
+        door_out: tuple[DoorDetection, ...] | None = None
+        if doors:
+            visible: list[int] = []
+            if door_view is not None:
+                if len(door_todo):
+                    # Only walls hide a door marker.
+                    block = tt[row : row + len(door_todo), : view.local.n_walls]
+                    self._door_clear[door_todo] = block.min(axis=1, initial=1.0) >= 1.0
+                clear = door_view[self._door_clear[door_view] == 1]
+                visible = sorted(set(view.door_point_owner[clear].tolist()))
+            door_out = self._door_detections(view, visible, x, y, th, rng)
+        return Frame(obj_out, door_out, laser_out)
+
+    def odometer(self, x: float, y: float, th: float, rng: np.random.Generator) -> Pose:
+        """The odometer's pose reading (true pose plus configured Gaussian noise)."""
+        c = self.config
+        if c.odometer_noise_m > 0:
+            x += float(rng.normal(0.0, c.odometer_noise_m))
+            y += float(rng.normal(0.0, c.odometer_noise_m))
+        if c.odometer_noise_rad > 0:
+            th += float(rng.normal(0.0, c.odometer_noise_rad))
+        return Pose(x, y, (th + math.pi) % _TWO_PI - math.pi)
+
+    # -- detections ------------------------------------------------------------
+
+    def _noisy(self, rng: np.random.Generator, bearing: float, rng_m: float) -> tuple[float, float]:
+        c = self.config
+        if c.bearing_noise_rad > 0:
+            bearing += float(rng.normal(0.0, c.bearing_noise_rad))
+        if c.range_noise_m > 0:
+            rng_m = max(0.0, rng_m + float(rng.normal(0.0, c.range_noise_m)))
+        return (bearing + math.pi) % _TWO_PI - math.pi, rng_m
+
+    def _object_detections(
+        self,
+        seen: dict[int, int],
+        x: float,
+        y: float,
+        th: float,
+        rng: np.random.Generator,
+        false_ids: list[int],
+    ) -> tuple[ObjectDetection, ...]:
+        c = self.config
+        geo = self.geometry
+        out = []
+        for k in sorted(seen):
+            if self.noisy_detection and rng.random() >= c.detection_probability:
+                continue
+            o = geo.objects[k]
+            ox, oy = self.object_centers[k]
+            b = (math.atan2(oy - y, ox - x) - th + math.pi) % _TWO_PI - math.pi
+            r = math.hypot(ox - x, oy - y)
+            if self.noisy_values:
+                b, r = self._noisy(rng, b, r)
+            out.append(ObjectDetection(o.id, o.object_class, b, r, self.cam_names[seen[k]]))
+        if c.false_detection_rate > 0 and self.false_classes:
+            for _ in range(int(rng.poisson(c.false_detection_rate))):
+                cam = int(rng.integers(len(self.cam_offsets)))
+                cls = self.false_classes[int(rng.integers(len(self.false_classes)))]
+                b = float(
+                    self.cam_offsets[cam] + rng.uniform(-self.obj_half_fov, self.obj_half_fov)
+                )
+                r = float(rng.uniform(0.5, c.object_camera_range_m))
+                false_ids[0] += 1
+                b = (b + math.pi) % _TWO_PI - math.pi
+                out.append(ObjectDetection(f"false{false_ids[0]}", cls, b, r, self.cam_names[cam]))
+        return tuple(out)
+
+    def _door_detections(
+        self,
+        view: RoomView,
+        visible: list[int],
+        x: float,
+        y: float,
+        th: float,
+        rng: np.random.Generator,
+    ) -> tuple[DoorDetection, ...]:
+        c = self.config
+        out = []
+        for k in visible:
+            if self.noisy_detection and rng.random() >= c.detection_probability:
+                continue
+            did = view.doors[k]
+            dx, dy = self.geometry.doors[did].center
+            b = (math.atan2(dy - y, dx - x) - th + math.pi) % _TWO_PI - math.pi
+            r = math.hypot(dx - x, dy - y)
+            if self.noisy_values:
+                b, r = self._noisy(rng, b, r)
+            out.append(DoorDetection(did, b, r))
+        return tuple(out)
