@@ -1,0 +1,352 @@
+"""The Gymnasium environment: a robot looking for a room of a target type in a house."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+from pathlib import Path
+from typing import Any
+
+import gymnasium
+import numpy as np
+
+from wrra.envs.layout import HouseLayout
+from wrra.errors import ConfigError
+from wrra.perception.detections import BehaviorResult
+from wrra.relational.logic import Atom, Situation
+from wrra.relational.spaces import BehaviorSpace, SituationSpace
+from wrra.relational.vocabulary import parse_behavior
+
+__all__ = ["HouseEnv", "Rewards"]
+
+_RESET_OPTIONS = frozenset({"layout", "target", "house"})
+
+
+@dataclass(frozen=True, slots=True)
+class Rewards:
+    """Reward components; each step's components are also reported in ``info["reward_terms"]``."""
+
+    behavior_cost: float = 1.0
+    """Paid for every step (one behavior), so shorter searches earn more."""
+    invalid_penalty: float = 1.0
+    """Paid on top of ``behavior_cost`` for a well-formed behavior that is not applicable."""
+    success_reward: float = 10.0
+    """Earned when the robot infers the target room and truly is in a room of that type."""
+    wrong_belief_penalty: float = 10.0
+    """Paid when the robot infers the target room but is elsewhere (the episode fails)."""
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if not isinstance(value, int | float) or value < 0:
+                raise ConfigError(f"Rewards.{f.name}: expected a number >= 0, got {value!r}")
+
+
+class HouseEnv(gymnasium.Env[Situation, Atom]):
+    """A robot searches a house for a room of a target type (Kitchen, BedRoom, ...).
+
+    ## Description
+    The Web-based Relational Robotic Architecture of *Probabilistic Relational
+    Reasoning in Semantic Robot Navigation*: a wheeled robot in a 2D house simulated
+    with pymunk sees objects and doors with semantic cameras, infers the type of the
+    place it is in from commonsense knowledge (OMICS, KnowRob's probabilities, the
+    product rule) and builds a semantic map. One step runs one whole behavior (many
+    physics ticks) through the high- and low-level controllers, then perceives. The
+    episode is a relational MDP whose states are ground situations.
+
+    ## Action Space
+    A ground behavior (:class:`~wrra.relational.spaces.BehaviorSpace`): an ``Atom`` or
+    its text, one of ``findDoor()``, ``goToDoor(d)``, ``goToNextPlace(p)``,
+    ``exploration()``. The applicable ones are in ``info["valid_behaviors"]``. A
+    well-formed behavior that is not applicable now is a no-op step with a penalty and
+    ``info["invalid_behavior"] = True``; a malformed one raises ``ValueError``.
+
+    ## Observation Space
+    A ground :class:`~wrra.relational.logic.Situation`
+    (:class:`~wrra.relational.spaces.SituationSpace`): the conjunction of the true
+    atoms, e.g. ``inRoom(livingroom) ∧ nonTargetRoom(livingroom) ∧ seeNoDoors() ∧
+    notAllDoorsVisited()``. Use :class:`~wrra.relational.wrappers.AbstractSituations`
+    for abstract situations and :class:`~wrra.relational.wrappers.FlatFeatures` for a
+    fixed-length binary vector.
+
+    ## Relational vocabulary
+    | atom | true when |
+    |---|---|
+    | ``inRoom(r)`` | ``r`` is the most likely room type for the objects seen in the current place |
+    | ``inTargetRoom()`` | the current place is inferred to be of the target type (episode ends) |
+    | ``nonTargetRoom(r)`` | the robot is in ``r`` and ``r`` is not the target type |
+    | ``inUnknownRoom()`` | no object has been seen in the current place yet |
+    | ``seeDoors()`` / ``seeNoDoors()`` | the door camera sees at least one / no door of the place |
+    | ``seeNonVisitedDoor(d)`` | door ``d`` is seen and has not been passed through |
+    | ``seeVisitedDoor(d)`` | door ``d`` is seen and has been passed through |
+    | ``notAllDoorsVisited()``, ``allDoorsVisited()`` | some / no known door is unvisited |
+    | ``seeNextPlace(p)`` | at a door, the robot sees the adjacent place ``p`` through it |
+    | ``findDoor()`` | behavior: search the room until the door camera sees a new door |
+    | ``goToDoor(d)`` | behavior: drive to the front of door ``d`` |
+    | ``goToNextPlace(p)`` | behavior: pass through the door into the adjacent place ``p`` |
+    | ``exploration()`` | behavior: look around the room for objects |
+
+    ## Rewards
+    Each step costs ``behavior_cost`` (1); an inapplicable behavior costs
+    ``invalid_penalty`` (1) more. Inferring the target room while truly in a room of
+    the target type earns ``success_reward`` (10); inferring it anywhere else costs
+    ``wrong_belief_penalty`` (10). See :class:`Rewards`; the terms of each step are
+    in ``info["reward_terms"]``.
+
+    ## Starting State
+    The layout's start pose. ``wrra/PaperHouse-v0`` is the paper's house (start in
+    the living room, target Kitchen); ``wrra/House-v0`` and ``wrra/HouseEval-v0`` draw
+    a generated house of the ``train`` or ``eval`` family per reset.
+
+    ## Episode End
+    Terminated when the robot infers ``inTargetRoom()``; ``info["success"]`` is true
+    only if the robot truly is in a room of the target type. Truncated after
+    ``max_behaviors`` steps.
+
+    ## Arguments
+    - ``layout``: a preset name, a JSON path or a :class:`HouseLayout` (fixed house).
+    - ``family``: ``"train"`` or ``"eval"`` (a generated house per reset); exactly one
+      of ``layout`` and ``family``.
+    - ``houses``: with ``family``, draw from the first ``houses`` houses only.
+    - ``target``: a room class overriding the layout's target.
+    - ``max_behaviors``: steps before truncation (default 60).
+    - ``world_config``: a :class:`~wrra.envs.config.WorldConfig` or a dict of overrides.
+    - ``rewards``: a :class:`Rewards`.
+    - ``render_mode``: ``"rgb_array"`` or ``"human"`` (needs the ``render`` extra).
+
+    ``reset(options=...)`` takes ``layout`` (preset name, JSON path or HouseLayout),
+    ``target`` (room class) and ``house`` (index in the family).
+    """
+
+    metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 2}
+
+    def __init__(
+        self,
+        layout: str | Path | HouseLayout | None = None,
+        family: str | None = None,
+        houses: int | None = None,
+        target: str | None = None,
+        max_behaviors: int = 60,
+        world_config: Any = None,
+        rewards: Rewards | None = None,
+        render_mode: str | None = None,
+    ) -> None:
+        from wrra.envs.config import WorldConfig
+
+        if (layout is None) == (family is None):
+            raise ValueError("HouseEnv: give exactly one of layout= and family=")
+        if family is not None:
+            from wrra.envs.generator import FAMILIES
+
+            if family not in FAMILIES:
+                raise ValueError(f"HouseEnv: family={family!r}; expected one of {FAMILIES}")
+        if houses is not None and (family is None or int(houses) < 1):
+            raise ValueError("HouseEnv: houses= needs family= and must be >= 1")
+        if int(max_behaviors) < 1:
+            raise ValueError(f"HouseEnv: max_behaviors must be >= 1, got {max_behaviors}")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(
+                f"HouseEnv: render_mode={render_mode!r}; expected one of "
+                f"{self.metadata['render_modes']}"
+            )
+        if world_config is None:
+            world_config = WorldConfig()
+        elif isinstance(world_config, dict):
+            world_config = WorldConfig.from_dict(world_config)
+        elif not isinstance(world_config, WorldConfig):
+            raise TypeError("HouseEnv: world_config must be a WorldConfig or a dict")
+        self._layout_spec = layout
+        self._fixed_layout = None if layout is None else self._load_layout(layout)
+        self.family = family
+        self.houses = None if houses is None else int(houses)
+        self.target_override = target
+        self.max_behaviors = int(max_behaviors)
+        self.world_config = world_config
+        self.rewards = rewards or Rewards()
+        self.render_mode = render_mode
+        n_doors = 8 if self._fixed_layout is None else max(8, len(self._fixed_layout.doors))
+        self.observation_space = SituationSpace()
+        self.action_space = BehaviorSpace(max_doors=n_doors, max_places=2 * n_doors)
+        self.layout: HouseLayout | None = None
+        self.world = None
+        self.perception = None
+        self._situation = Situation()
+        self._n_behaviors = 0
+        self._oracle_length = 0.0
+        self._window = None
+
+    # ------------------------------------------------------------------ helpers
+    @staticmethod
+    def _load_layout(spec: str | Path | HouseLayout) -> HouseLayout:
+        from wrra.envs.presets import load_layout
+
+        return load_layout(spec)
+
+    def _choose_layout(self, options: dict[str, Any]) -> HouseLayout:
+        if "layout" in options:
+            return self._load_layout(options["layout"])
+        if self._fixed_layout is not None:
+            return self._fixed_layout
+        from wrra.envs.generator import generate_layout
+
+        if "house" in options:
+            house = int(options["house"])
+        else:
+            high = self.houses if self.houses is not None else 2**31 - 1
+            house = int(self.np_random.integers(high))
+        return generate_layout(house, family=self.family)
+
+    def _retarget(self, layout: HouseLayout, target: str | None) -> HouseLayout:
+        if target is None or target == layout.target:
+            return layout
+        from dataclasses import replace
+
+        changed = replace(layout, target=target)
+        changed.validate()
+        return changed
+
+    @property
+    def situation(self) -> Situation:
+        """The current ground situation."""
+        return self._situation
+
+    @property
+    def semantic_map(self):
+        """The semantic map built so far (see :mod:`wrra.perception.semantic_map`)."""
+        if self.perception is None:
+            raise RuntimeError("HouseEnv: call reset() before reading the semantic map")
+        return self.perception.semantic_map
+
+    @property
+    def oracle_length(self) -> float:
+        """ℓ of SPL: the oracle's route length in metres for the current layout."""
+        return self._oracle_length
+
+    def valid_behaviors(self) -> tuple[Atom, ...]:
+        """The behaviors applicable now, sorted by their text."""
+        return self.perception.valid_behaviors() if self.perception is not None else ()
+
+    def _true_room_class(self) -> str | None:
+        room_id = self.world.current_room()
+        return None if room_id is None else self.layout.room(room_id).room_class
+
+    def _info(self, result: BehaviorResult | None, invalid: bool, terms: dict[str, float]):
+        p = self.perception
+        true_id = self.world.current_room()
+        true_class = None if true_id is None else self.layout.room(true_id).room_class
+        return {
+            "valid_behaviors": p.valid_behaviors(),
+            "believed_room": p.believed_room,
+            "posterior": dict(p.posterior),
+            "true_room": true_class,
+            "true_room_id": true_id,
+            "place": p.current_place,
+            "target": self.layout.target,
+            "layout": self.layout.name,
+            "success": bool(p.is_terminal and true_class == self.layout.target),
+            "outcome": None if result is None else result.outcome.value,
+            "invalid_behavior": invalid,
+            "ticks": 0 if result is None else result.ticks,
+            "seconds": 0.0 if result is None else result.seconds,
+            "path_length": 0.0 if result is None else result.path_length,
+            "behaviors": self._n_behaviors,
+            "total_ticks": self.world.total_ticks,
+            "total_path_length": self.world.path_length,
+            "oracle_length": self._oracle_length,
+            "reward_terms": dict(terms),
+        }
+
+    # ---------------------------------------------------------------- gym API
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        options = dict(options or {})
+        unknown = sorted(set(options) - _RESET_OPTIONS)
+        if unknown:
+            raise ValueError(
+                f"HouseEnv.reset: unknown option(s) {unknown}; expected {sorted(_RESET_OPTIONS)}"
+            )
+        from wrra.envs.oracle import oracle_route
+        from wrra.envs.world import World
+        from wrra.kb import OmicsKB
+        from wrra.perception import SituationInference
+
+        layout = self._choose_layout(options)
+        layout = self._retarget(layout, options.get("target", self.target_override))
+        self.layout = layout
+        world_seed = int(self.np_random.integers(2**63 - 1))
+        self.world = World(layout, self.world_config, rng=np.random.default_rng(world_seed))
+        self.perception = SituationInference(OmicsKB.load(), target=layout.target)
+        self._situation = self.perception.reset(self.world.sense())
+        self._n_behaviors = 0
+        self._oracle_length = float(oracle_route(layout).length)
+        info = self._info(None, False, {})
+        if self.render_mode == "human":
+            self.render()
+        return self._situation, info
+
+    def step(self, action: Atom | str):
+        if self.perception is None:
+            raise RuntimeError("HouseEnv: call reset() before step()")
+        behavior = parse_behavior(action)
+        self._n_behaviors += 1
+        terms = {"behavior": -self.rewards.behavior_cost}
+        valid = self.perception.valid_behaviors()
+        result = None
+        invalid = behavior not in valid
+        if invalid:
+            terms["invalid"] = -self.rewards.invalid_penalty
+        else:
+            result = self._run(behavior)
+            self._situation = self.perception.update(behavior, result)
+        terminated = self.perception.is_terminal
+        if terminated:
+            if self._true_room_class() == self.layout.target:
+                terms["success"] = self.rewards.success_reward
+            else:
+                terms["wrong_belief"] = -self.rewards.wrong_belief_penalty
+        truncated = (not terminated) and self._n_behaviors >= self.max_behaviors
+        reward = float(sum(terms.values()))
+        info = self._info(result, invalid, terms)
+        info["behavior"] = behavior
+        if self.render_mode == "human":
+            self.render()
+        return self._situation, reward, terminated, truncated, info
+
+    def _run(self, behavior: Atom) -> BehaviorResult:
+        name = behavior.predicate
+        if name == "findDoor":
+            # Look for a door that is not in view now, so that repeated findDoor()
+            # cycles through the room's doors (known ones included).
+            return self.world.find_door(ignore=frozenset(self.perception.doors_seen))
+        if name == "goToDoor":
+            return self.world.go_to_door(behavior.args[0])
+        if name == "goToNextPlace":
+            return self.world.pass_door(self.perception.door_to(behavior.args[0]))
+        return self.world.explore()
+
+    def render(self):
+        if self.render_mode is None:
+            gymnasium.logger.warn("HouseEnv.render() called without a render_mode")
+            return None
+        if self.world is None:
+            raise RuntimeError("HouseEnv: call reset() before render()")
+        from wrra.envs.render import render_episode
+
+        frame = render_episode(self.world, self.perception)
+        if self.render_mode == "rgb_array":
+            return frame
+        from wrra.envs.render import HumanWindow
+
+        if self._window is None:
+            self._window = HumanWindow(title="wrra")
+        self._window.show(frame, fps=self.metadata["render_fps"])
+        return None
+
+    def close(self) -> None:
+        if self._window is not None:
+            self._window.close()
+            self._window = None
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = self.__dict__.copy()
+        state["_window"] = None
+        return state
