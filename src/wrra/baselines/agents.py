@@ -1,0 +1,130 @@
+"""Agents that act without learning: the oracle that knows the map, and fixed policies.
+
+All run episodes through :func:`run_episodes`, which returns the same
+:class:`~wrra.relational.records.EpisodeRecord` values as the learners, so the
+benchmark treats every method alike.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+
+from wrra.relational.logic import Atom, Situation
+from wrra.relational.records import EpisodeRecord
+from wrra.relational.vocabulary import EXPLORATION, FIND_DOOR
+
+__all__ = ["OracleAgent", "PolicyAgent", "evaluate_agent", "run_episodes"]
+
+Chooser = Callable[[Any, Situation, tuple[Atom, ...]], Atom]
+
+
+class OracleAgent:
+    """Knows the layout and where the robot truly is; takes the shortest door route.
+
+    It still acts through the env's behaviors and perception (it must look around in
+    a new room before the door atoms let it pass, and must see the target room's
+    objects to end the episode), so its behaviors and path are the best any agent of
+    this env can do, up to the behaviors' own motions. The route's length is the ℓ of
+    SPL.
+    """
+
+    def __call__(self, env: Any, situation: Situation, valid: tuple[Atom, ...]) -> Atom:
+        from wrra.envs.layout import Start
+        from wrra.envs.oracle import oracle_route
+
+        base = env.unwrapped
+        if situation.holds("inUnknownRoom") and not base.perception.is_explored():
+            return EXPLORATION
+        here = base.world.current_room()
+        pose = base.world.pose
+        layout = replace(base.layout, start=Start(here, (pose.x, pose.y, pose.theta)))
+        route = oracle_route(layout)
+        if not route.doors:
+            return EXPLORATION  # in a room of the target type: recognise it
+        door = route.doors[0]
+        for b in valid:
+            if b.predicate == "goToNextPlace" and base.perception.door_to(b.args[0]) == door:
+                return b
+        go = Atom("goToDoor", (door,))
+        return go if go in valid else FIND_DOOR
+
+
+class PolicyAgent:
+    """Acts by sampling a policy with ``sample(situation, valid, rng)`` (the paper's
+    hand-written policy, a random policy or a loaded abstract policy)."""
+
+    def __init__(self, policy: Any, seed: int = 0) -> None:
+        self.policy = policy
+        self.rng = np.random.default_rng(seed)
+
+    def __call__(self, env: Any, situation: Situation, valid: tuple[Atom, ...]) -> Atom:
+        return self.policy.sample(situation, valid, self.rng)
+
+
+def run_episodes(
+    env: Any,
+    agent: Chooser,
+    episodes: int,
+    reset_seeds: Sequence[int] | None = None,
+    seed: int = 0,
+) -> list[EpisodeRecord]:
+    """Run ``agent(env, situation, valid_behaviors) -> behavior`` for ``episodes``
+    episodes; episode i resets with ``reset_seeds[i]`` (default ``seed + i``)."""
+    records = []
+    for i in range(episodes):
+        reset_seed = reset_seeds[i] if reset_seeds is not None else seed + i
+        situation, info = env.reset(seed=reset_seed)
+        total = 0.0
+        ticks = 0
+        path = 0.0
+        actions: list[Atom] = []
+        terminated = truncated = False
+        while not (terminated or truncated):
+            behavior = agent(env, situation, tuple(info["valid_behaviors"]))
+            actions.append(behavior)
+            situation, reward, terminated, truncated, info = env.step(behavior)
+            total += float(reward)
+            ticks += int(info.get("ticks", 0))
+            path += float(info.get("path_length", 0.0))
+        records.append(
+            EpisodeRecord(
+                episode=i,
+                episode_return=total,
+                success=bool(info.get("success", terminated)),
+                behaviors=len(actions),
+                ticks=ticks,
+                path_length=path,
+                n_abstract=0,
+                n_ground=0,
+                seed=reset_seed,
+                truncated=bool(truncated and not terminated),
+                actions=tuple(actions),
+            )
+        )
+    return records
+
+
+def evaluate_agent(env: Any, agent: Chooser, episodes: int, seed: int = 0) -> list[dict[str, Any]]:
+    """Run ``agent`` for ``episodes`` episodes (reset seeds ``seed + i``) and return one
+    dict per episode: layout, success, behaviors, path length, oracle length and SPL."""
+    from wrra.bench.metrics import spl
+
+    rows = []
+    for record in run_episodes(env, agent, episodes, seed=seed):
+        base = env.unwrapped
+        oracle_length = float(base.oracle_length)
+        rows.append(
+            {
+                "layout": base.layout.name,
+                "success": record.success,
+                "behaviors": record.behaviors,
+                "path_length": record.path_length,
+                "oracle_length": oracle_length,
+                "spl": spl(record.success, record.path_length, oracle_length),
+            }
+        )
+    return rows
