@@ -1,0 +1,45 @@
+"""Arguments shared by the commands that make a house env."""
+
+from __future__ import annotations
+
+import argparse
+
+from wrra.cli import CommandError
+
+
+def add_env_arguments(parser: argparse.ArgumentParser, default_family: str | None) -> None:
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--layout", metavar="PRESET|FILE", help="a preset name or a layout JSON")
+    where.add_argument(
+        "--family",
+        choices=("train", "eval"),
+        default=None,
+        help=f"generated houses of a family (default: {default_family or 'the paper house'})",
+    )
+    parser.add_argument("--houses", type=int, help="with --family: use its first K houses")
+    parser.add_argument("--target", metavar="CLASS", help="target room class (e.g. Kitchen)")
+    parser.add_argument("--max-behaviors", type=int, default=60, help="truncation (60)")
+    parser.set_defaults(_default_family=default_family)
+
+
+def make_env(args: argparse.Namespace):
+    """The env the arguments describe (a plain HouseEnv)."""
+    from wrra.envs.house_env import HouseEnv
+    from wrra.errors import WrraError
+
+    family = args.family
+    layout = args.layout
+    if layout is None and family is None:
+        family = args._default_family
+        if family is None:
+            layout = "paper"
+    try:
+        return HouseEnv(
+            layout=layout,
+            family=family,
+            houses=args.houses if family is not None else None,
+            target=args.target,
+            max_behaviors=args.max_behaviors,
+        )
+    except (WrraError, ValueError, OSError) as exc:
+        raise CommandError(str(exc)) from exc

@@ -1,0 +1,129 @@
+"""``wrra bench``: the transfer benchmark and the speed benchmarks."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from wrra.cli import CommandError
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    sub = parser.add_subparsers(dest="bench_command", metavar="BENCHMARK")
+    sub.required = True
+    t = sub.add_parser("transfer", help="transfer learning: every method on unseen houses")
+    t.add_argument("--quick", action="store_true", help="the small benchmark (minutes)")
+    t.add_argument("--methods", nargs="+", metavar="M", help="methods to run (default: all)")
+    t.add_argument("--seeds", type=int, help="number of seeds")
+    t.add_argument("--source-episodes", type=int, help="source episodes per seed")
+    t.add_argument("--target-houses", type=int, help="unseen target houses")
+    t.add_argument("--target-episodes", type=int, help="episodes per target house")
+    t.add_argument("--sb3-steps", type=int, help="behavior steps per SB3 run")
+    t.add_argument("--jobs", type=int, default=2, help="parallel runs (default 2)")
+    t.add_argument("--backend", choices=("loky", "ray", "serial"), default="loky")
+    t.add_argument("--address", help="Ray cluster address (else $RAY_ADDRESS or local)")
+    t.add_argument("--out", required=True, metavar="DIR", help="folder for the result files")
+    t.add_argument("--no-progress", action="store_true", help="no progress bar")
+    lr = sub.add_parser("learning", help="two-level SARSA's learning and transfer goals")
+    lr.add_argument("--seeds", type=int, default=5)
+    lr.add_argument("--paper-episodes", type=int, default=100)
+    lr.add_argument("--target-houses", type=int, default=20)
+    lr.add_argument("--target-episodes", type=int, default=40)
+    lr.add_argument("--source-episodes", type=int, default=300)
+    lr.add_argument("--jobs", type=int, default=2)
+    lr.add_argument("--out", metavar="DIR", help="also write the rows and learning.md here")
+    kb = sub.add_parser("kb", help="knowledge base: numpy against pgmpy place inference")
+    kb.add_argument("--repeats", type=int, default=200)
+    kb.add_argument("--json", action="store_true")
+    world = sub.add_parser("world", help="world: tick and behavior cost against pymunk")
+    world.add_argument("--json", action="store_true")
+    sarsa = sub.add_parser("sarsa", help="SARSA step cost against a plain reference")
+    sarsa.add_argument("--steps", type=int, default=20000)
+
+
+def _transfer(args: argparse.Namespace) -> int:
+    from wrra.bench.protocol import METHODS, TransferProtocol
+    from wrra.bench.transfer import run_transfer_benchmark
+    from wrra.errors import ConfigError
+
+    overrides = {
+        "seeds": args.seeds,
+        "source_episodes": args.source_episodes,
+        "target_houses": args.target_houses,
+        "target_episodes": args.target_episodes,
+        "sb3_steps": args.sb3_steps,
+    }
+    overrides = {k: v for k, v in overrides.items() if v is not None}
+    if args.methods:
+        unknown = [m for m in args.methods if m not in METHODS]
+        if unknown:
+            raise CommandError(f"unknown method(s) {unknown}; choose from {', '.join(METHODS)}")
+        overrides["methods"] = tuple(args.methods)
+    try:
+        protocol = (
+            TransferProtocol.quick(**overrides) if args.quick else TransferProtocol(**overrides)
+        )
+    except ConfigError as exc:
+        raise CommandError(str(exc)) from exc
+    report = run_transfer_benchmark(
+        protocol,
+        args.out,
+        jobs=args.jobs,
+        backend=args.backend,
+        progress=not args.no_progress,
+        address=args.address,
+    )
+    print((report.out_dir / "summary.md").read_text(encoding="utf-8"))
+    for failed in report.failed:
+        print(f"failed: {failed.describe()}")
+    print(f"results in {report.out_dir}/ (results.csv, results.json, summary.md, curves.png)")
+    return 1 if report.failed else 0
+
+
+def run(args: argparse.Namespace) -> int:
+    name = args.bench_command
+    if name == "transfer":
+        return _transfer(args)
+    if name == "learning":
+        from wrra.bench.learning import run_learning_benchmark
+
+        print(
+            run_learning_benchmark(
+                seeds=args.seeds,
+                paper_episodes=args.paper_episodes,
+                target_houses=args.target_houses,
+                target_episodes=args.target_episodes,
+                source_episodes=args.source_episodes,
+                jobs=args.jobs,
+                out_dir=args.out,
+            )
+        )
+        return 0
+    if name == "kb":
+        from wrra.kb.bench import format_table, run_kb_benchmark
+
+        rows = run_kb_benchmark(args.repeats)
+        print(json.dumps(rows, indent=2) if args.json else format_table(rows))
+        return 0
+    if name == "world":
+        from wrra.envs.bench import run_world_benchmark
+
+        rows = run_world_benchmark()
+        print(json.dumps(rows, indent=2) if args.json else _table(rows))
+        return 0
+    from wrra.relational.bench import sarsa_step_cost
+
+    cost = sarsa_step_cost(args.steps)
+    print(_table([{"measure": k, "value": v} for k, v in cost.items()]))
+    return 0
+
+
+def _table(rows: list[dict]) -> str:
+    """Rows of dicts as a markdown table (numbers to 3 significant digits)."""
+    keys = list(dict.fromkeys(k for r in rows for k in r))
+    lines = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
+    for r in rows:
+        values = (r.get(k, "") for k in keys)
+        cells = [f"{v:.3g}" if isinstance(v, float) else str(v) for v in values]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
