@@ -213,7 +213,8 @@ def _drive(
             if i == last:
                 # Decelerate within the limit and settle exponentially near the goal.
                 v = min(v, math.sqrt(2.0 * acc * dist), 2.5 * dist)
-            free = world._front_free
+            # The scan is up to 1 / laser_rate_hz old: discount the distance driven since.
+            free = world._front_free - (world.path_length - world._front_free_at)
             if free < dist + slow:
                 v = min(v, vmax * min(max((free - halt) / (slow - halt), 0.0), 1.0))
             v *= math.cos(err)

@@ -5,12 +5,15 @@ sub-step. At the robot's top speed (0.6 m/s) the disc moves 3 cm per step, a ten
 the 0.30 m between its centre and a wall's centre line on contact, so contacts are
 found long before the body could cross a 0.10 m wall; the drive goes through a pymunk
 velocity function, so the contact solver corrects every commanded velocity before
-positions are integrated. Cameras and the laser run at 4 Hz (every 5th tick): turning
-at 1.5 rad/s moves the view 0.375 rad per frame, so every direction stays in the
-cameras' 70° and 90° fields of view for at least three frames, and at 0.6 m/s the
-robot moves 15 cm between laser scans, well inside the LLC's 0.45 m slow-down
-distance. These rates keep a tick within 8 bare pymunk steps (see
-``benchmarks/bench_world.py``).
+positions are integrated. The cameras run at 10/3 Hz (every 6th tick): turning at
+1.5 rad/s moves the view 0.45 rad per frame, so every direction stays in the
+cameras' 70° (1.22 rad) and 90° fields of view for at least two frames. The laser
+runs at 5/3 Hz (every 12th tick, with every other camera frame): the LLC subtracts
+the distance driven since the last scan from the free distance it measured, and the
+HLC's plans already keep clear of walls and furniture, so the scan only guards
+against what the plan did not foresee. These
+rates keep a tick within 8 bare pymunk steps and whole behaviors above 300 per second
+(see ``benchmarks/bench_world.py``).
 """
 
 from __future__ import annotations
@@ -79,7 +82,7 @@ class WorldConfig:
     """Full field of view of each object camera in radians."""
     object_camera_range_m: float = 6.0
     """Farthest object centre an object camera reports, in metres."""
-    object_camera_rate_hz: float = 4.0
+    object_camera_rate_hz: float = 10.0 / 3.0
     """Object camera frames per simulated second (rounded to whole ticks)."""
 
     # -- door camera -----------------------------------------------------------
@@ -87,7 +90,7 @@ class WorldConfig:
     """Full field of view of the door camera in radians, centred on the heading."""
     door_camera_range_m: float = 8.0
     """Farthest door centre the door camera reports, in metres."""
-    door_camera_rate_hz: float = 4.0
+    door_camera_rate_hz: float = 10.0 / 3.0
     """Door camera frames per simulated second (rounded to whole ticks)."""
 
     # -- laser and odometer ----------------------------------------------------
@@ -97,7 +100,7 @@ class WorldConfig:
     """Full field of view of the laser scanner in radians, centred on the heading."""
     laser_range_m: float = 5.0
     """Largest range in metres the laser reports (beams that hit nothing read this)."""
-    laser_rate_hz: float = 4.0
+    laser_rate_hz: float = 5.0 / 3.0
     """Laser scans per simulated second (rounded to whole ticks)."""
     odometer_rate_hz: float = 10.0
     """Odometer readings per simulated second (rounded to whole ticks)."""
@@ -141,7 +144,7 @@ class WorldConfig:
     stop_distance_m: float = 0.10
     """The LLC stops when the laser sees an obstacle this close (metres) ahead of the
     disc's edge in its path."""
-    slow_distance_m: float = 0.45
+    slow_distance_m: float = 0.6
     """The LLC slows down linearly from this free distance (metres) ahead."""
     stuck_s: float = 2.0
     """A drive fails after this many seconds without 2 cm of progress."""

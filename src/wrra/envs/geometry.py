@@ -146,6 +146,7 @@ class RoomView:
     door_points: np.ndarray  # (D * 3, 2) visible marker points on the room side
     door_point_owner: np.ndarray  # (D * 3,) index into ``doors``
     object_boxes: np.ndarray  # (O, 5) this room's objects: cx, cy, hw, hd, theta
+    targets: np.ndarray  # (P + D * 3, 2) ``points`` then ``door_points``
 
 
 class StaticGeometry:
@@ -253,6 +254,8 @@ class StaticGeometry:
                 )
                 downer.append(k)
         own = [o for o in self.objects if o.room == rid]
+        points = np.ascontiguousarray(self.object_points[p_local | p_far]).reshape(-1, 2)
+        door_points = np.array(dpts, dtype=float).reshape(-1, 2)
         local_boxes = self.boxes.subset(np.flatnonzero(local))
         reach_boxes = self.boxes.subset(np.flatnonzero(keep | local))
         p_any = p_local | p_far
@@ -267,12 +270,12 @@ class StaticGeometry:
             rect=rect,
             local=local_boxes,
             reach=reach_boxes,
-            points=np.ascontiguousarray(self.object_points[p_any]).reshape(-1, 2),
+            points=points,
             point_owner=np.ascontiguousarray(p_own),
             point_local=np.ascontiguousarray(p_loc),
             point_column=np.array(cols, dtype=np.int64),
             doors=doors,
-            door_points=np.array(dpts, dtype=float).reshape(-1, 2),
+            door_points=door_points,
             door_point_owner=np.array(downer, dtype=np.int64),
             object_boxes=np.array(
                 [
@@ -281,6 +284,7 @@ class StaticGeometry:
                 ],
                 dtype=float,
             ).reshape(-1, 5),
+            targets=np.ascontiguousarray(np.concatenate([points, door_points])),
         )
 
     # -- queries -------------------------------------------------------------------

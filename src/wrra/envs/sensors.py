@@ -65,6 +65,15 @@ class SensorSuite:
         self.cam_offsets = np.array(c.object_camera_offsets_rad, dtype=float)
         # Camera axes in the robot frame (2, C) and laser beams in the robot frame (n, 2).
         self.cam_axes = np.array([np.cos(self.cam_offsets), np.sin(self.cam_offsets)])
+        # Object cameras then the door camera: axes (2, C + 1), cos(half fov), range.
+        self.axes = np.concatenate([self.cam_axes, [[1.0], [0.0]]], axis=1)
+        self.axis_cos = np.array(
+            [math.cos(c.object_camera_fov_rad / 2)] * len(self.cam_offsets)
+            + [math.cos(c.door_camera_fov_rad / 2)]
+        )
+        self.axis_range = np.array(
+            [c.object_camera_range_m] * len(self.cam_offsets) + [c.door_camera_range_m]
+        )
         self.beam_local = (
             np.stack([np.cos(self.laser_angles), np.sin(self.laser_angles)], axis=1)
             * c.laser_range_m
@@ -81,6 +90,7 @@ class SensorSuite:
         self.door_cos = math.cos(c.door_camera_fov_rad / 2.0)
         self.noisy_detection = c.detection_probability < 1.0
         self._here: tuple[float, float, str] | None = None
+        self._rel = self._fov_min = self._in_range = np.zeros((0, 0))
         self._point_clear = np.zeros(0, dtype=np.int8)
         self._door_clear = np.zeros(0, dtype=np.int8)
         self.noisy_values = c.range_noise_m > 0 or c.bearing_noise_rad > 0
@@ -106,17 +116,25 @@ class SensorSuite:
         are ``false<n>``); it is incremented in place.
         """
         c = self.config
+        origin = np.array((x, y))
         if (x, y, view.room) != self._here:
-            # Sight lines depend on the position only: while the robot turns in place
-            # each is computed once (1 clear, 0 hidden, -1 not yet known).
+            # What depends on the position only is kept while the robot turns in place:
+            # offsets to the targets, field-of-view thresholds, and each sight line,
+            # computed when first needed (1 clear, 0 hidden, -1 not yet known).
             self._here = (x, y, view.room)
             self._point_clear = np.full(len(view.points), -1, dtype=np.int8)
             self._door_clear = np.full(len(view.door_points), -1, dtype=np.int8)
+            rel = view.targets - origin
+            dist = np.hypot(rel[:, 0], rel[:, 1])[:, None]
+            self._rel, self._fov_min, self._in_range = (
+                rel,
+                dist * self.axis_cos,
+                dist <= self.axis_range,
+            )
         # Pass 1 against the room's own walls and furniture: laser beams, sight lines to
         # this room's objects and to its door markers. Pass 2 against every reachable
         # box: the beams that left the room and sight lines to other rooms' objects.
         ct, st = math.cos(th), math.sin(th)
-        origin = np.array((x, y))
         rays1: list[np.ndarray] = []
         beams = None
         n_laser = 0
@@ -124,30 +142,26 @@ class SensorSuite:
             beams = self.beam_local @ np.array(((ct, st), (-st, ct)))
             rays1.append(beams)
             n_laser = len(beams)
-        in_view = cam = rel = loc = far = None
-        if objects and len(view.points):
-            rel = view.points - origin
-            dist = np.hypot(rel[:, 0], rel[:, 1])
-            axes = np.array(((ct, -st), (st, ct))) @ self.cam_axes
-            infov = (rel @ axes >= (dist * self.obj_cos)[:, None]) & (
-                dist <= c.object_camera_range_m
-            )[:, None]
-            in_view = np.flatnonzero(infov.any(axis=1))
-            cam = np.argmax(infov, axis=1)
-            todo = in_view[self._point_clear[in_view] < 0]
-            is_local = view.point_local[todo]
-            loc, far = todo[is_local], todo[~is_local]
-            rays1.append(rel[loc])
-        door_view = door_todo = None
-        if doors and len(view.door_points):
-            drel = view.door_points - origin
-            dist = np.hypot(drel[:, 0], drel[:, 1])
-            proj = drel @ (ct, st)
-            door_view = np.flatnonzero(
-                (proj >= dist * self.door_cos) & (dist <= c.door_camera_range_m)
-            )
-            door_todo = door_view[self._door_clear[door_view] < 0]
-            rays1.append(drel[door_todo])
+        in_view = cam = rel = loc = far = door_view = door_todo = None
+        n_points = len(view.points)
+        if (objects and n_points) or (doors and len(view.door_points)):
+            # One pass over the object footprint points and door markers: columns are
+            # the object cameras, then the door camera.
+            rel = self._rel
+            axes = np.array(((ct, -st), (st, ct))) @ self.axes
+            infov = (rel @ axes >= self._fov_min) & self._in_range
+            if objects and n_points:
+                obj_fov = infov[:n_points, :-1]
+                in_view = np.flatnonzero(obj_fov.any(axis=1))
+                cam = np.argmax(obj_fov, axis=1)
+                todo = in_view[self._point_clear[in_view] < 0]
+                is_local = view.point_local[todo]
+                loc, far = todo[is_local], todo[~is_local]
+                rays1.append(rel[loc])
+            if doors and len(view.door_points):
+                door_view = np.flatnonzero(infov[n_points:, -1])
+                door_todo = door_view[self._door_clear[door_view] < 0]
+                rays1.append(rel[n_points + door_todo])
         rays = np.concatenate(rays1) if len(rays1) > 1 else rays1[0] if rays1 else np.zeros((0, 2))
         tt = hit_times(view.local, origin, rays)
 

@@ -118,6 +118,7 @@ class World:
         self._doors: tuple[DoorDetection, ...] = ()
         self._laser = np.full(config.laser_beams, config.laser_range_m)
         self._front_free = config.laser_range_m
+        self._front_free_at = 0.0
         self._odom = Pose(float(x), float(y), _wrap(layout.start.pose[2]))
         # Per-behavior bookkeeping (None outside a behavior).
         self._seen: dict[str, ObjectDetection] | None = None
@@ -287,6 +288,7 @@ class World:
         if frame.laser is not None:
             self._laser = frame.laser
             self._front_free = actuation.front_free(self, frame.laser)
+            self._front_free_at = self.path_length
         if frame.objects is not None:
             self._objects = frame.objects
             if self._seen is not None:
