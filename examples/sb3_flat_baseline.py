@@ -1,0 +1,56 @@
+"""MaskablePPO and DQN from stable-baselines3 on flat features of the house task.
+
+python examples/sb3_flat_baseline.py [--steps 3000] [--eval-episodes 10]
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import gymnasium
+from sb3_contrib import MaskablePPO
+from stable_baselines3 import DQN
+
+import wrra  # noqa: F401  (registers the wrra/... ids)
+from wrra.relational import FlatFeatures
+
+
+def evaluate(model, episodes: int, masked: bool) -> float:
+    """Success rate on unseen houses of the evaluation family."""
+    env = FlatFeatures(gymnasium.make("wrra/HouseEval-v0"))
+    successes = 0
+    for i in range(episodes):
+        obs, info = env.reset(seed=i)
+        done = False
+        while not done:
+            kwargs = {"action_masks": env.action_masks()} if masked else {}
+            action, _ = model.predict(obs, deterministic=True, **kwargs)
+            obs, _, terminated, truncated, info = env.step(int(action))
+            done = terminated or truncated
+        successes += bool(info["success"])
+    return successes / episodes
+
+
+def main(argv: list[str] | None = None) -> dict[str, float]:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=3000, help="behavior steps to learn")
+    parser.add_argument("--eval-episodes", type=int, default=10)
+    args = parser.parse_args(argv)
+
+    train = FlatFeatures(gymnasium.make("wrra/House-v0", houses=20))
+    ppo = MaskablePPO("MlpPolicy", train, n_steps=128, batch_size=64, seed=0, verbose=0)
+    ppo.learn(total_timesteps=args.steps)
+    dqn = DQN("MlpPolicy", train, learning_starts=100, seed=0, verbose=0)
+    dqn.learn(total_timesteps=args.steps)
+
+    result = {
+        "maskable_ppo_success": evaluate(ppo, args.eval_episodes, masked=True),
+        "dqn_success": evaluate(dqn, args.eval_episodes, masked=False),
+    }
+    for key, value in result.items():
+        print(f"{key}: {value:.2f}")
+    return result
+
+
+if __name__ == "__main__":
+    main()
