@@ -1,8 +1,12 @@
 """Gymnasium spaces of situations and behaviors.
 
-Neither is a fixed-size array, so they subclass :class:`gymnasium.spaces.Space`
-directly (as MiniGrid's mission space does); ``contains`` is exact and ``sample``
-draws from ``self.np_random``, so ``check_env`` runs on them unmodified.
+Neither is a fixed-size array. A situation is a variable-size set of atoms, so
+:class:`SituationSpace` is a :class:`gymnasium.spaces.Sequence` of atoms (and
+stable-baselines3's checker treats it as the unsupported-but-valid space it is,
+pointing users to :class:`~wrra.relational.wrappers.FlatFeatures`);
+:class:`BehaviorSpace` subclasses :class:`gymnasium.spaces.Space` directly (as
+MiniGrid's mission space does). ``contains`` is exact and ``sample`` draws from
+``self.np_random``, so Gymnasium's ``check_env`` runs on them unmodified.
 """
 
 from __future__ import annotations
@@ -15,7 +19,7 @@ from gymnasium import spaces
 from wrra.relational.logic import Atom, Situation, is_variable
 from wrra.relational.vocabulary import BEHAVIOR_ARITY, PREDICATE_ARITY
 
-__all__ = ["BehaviorSpace", "SituationSpace"]
+__all__ = ["AtomSpace", "BehaviorSpace", "SituationSpace"]
 
 _VARIABLES = ("X", "Y", "Z", "U", "V", "W")
 
@@ -26,8 +30,26 @@ def _args_ok(atom: Atom, arity: dict[str, int], abstract: bool) -> bool:
     return all(is_variable(a) == abstract for a in atom.args)
 
 
-class SituationSpace(spaces.Space[Situation]):
-    """Situations over the navigation vocabulary.
+class AtomSpace(spaces.Space[Atom]):
+    """Single atoms of the situation vocabulary (the elements of a situation)."""
+
+    def __init__(self, abstract: bool = False, seed: int | np.random.Generator | None = None):
+        self.abstract = abstract
+        super().__init__(shape=None, dtype=None, seed=seed)
+
+    @property
+    def is_np_flattenable(self) -> bool:
+        return False
+
+    def contains(self, x: Any) -> bool:
+        return isinstance(x, Atom) and _args_ok(x, PREDICATE_ARITY, self.abstract)
+
+    def __repr__(self) -> str:
+        return f"AtomSpace(abstract={self.abstract})"
+
+
+class SituationSpace(spaces.Sequence):
+    """Situations over the navigation vocabulary: variable-size sets of atoms.
 
     Args:
         abstract: hold abstract situations (every argument a variable) instead of
@@ -44,11 +66,7 @@ class SituationSpace(spaces.Space[Situation]):
     ) -> None:
         self.abstract = abstract
         self.constants = tuple(constants)
-        super().__init__(shape=None, dtype=None, seed=seed)
-
-    @property
-    def is_np_flattenable(self) -> bool:
-        return False
+        super().__init__(AtomSpace(abstract), seed=seed, stack=False)
 
     def contains(self, x: Any) -> bool:
         return isinstance(x, Situation) and all(

@@ -27,7 +27,7 @@ def _inapplicable(behavior: Atom) -> Atom:
     return Atom(behavior.predicate, (UNBOUND,) * behavior.arity)
 
 
-class AbstractSituations(gymnasium.Wrapper):
+class AbstractSituations(gymnasium.Wrapper, gymnasium.utils.RecordConstructorArgs):
     """Observe abstract situations φ(s); act with abstract behaviors.
 
     The observation is ``abstract(s)`` (constants replaced by canonically named
@@ -39,7 +39,8 @@ class AbstractSituations(gymnasium.Wrapper):
     """
 
     def __init__(self, env: gymnasium.Env) -> None:
-        super().__init__(env)
+        gymnasium.utils.RecordConstructorArgs.__init__(self)
+        gymnasium.Wrapper.__init__(self, env)
         self.observation_space = SituationSpace(abstract=True)
         self.action_space = BehaviorSpace(abstract=True)
         self._ground: Situation = Situation()
@@ -90,7 +91,7 @@ class AbstractSituations(gymnasium.Wrapper):
         return self._ground
 
 
-class FlatFeatures(gymnasium.Wrapper):
+class FlatFeatures(gymnasium.Wrapper, gymnasium.utils.RecordConstructorArgs):
     """A fixed-length binary observation and ``Discrete`` actions for flat agents.
 
     Observation (``MultiBinary(n)``, int8), in this order:
@@ -124,7 +125,8 @@ class FlatFeatures(gymnasium.Wrapper):
     def __init__(
         self, env: gymnasium.Env, max_doors: int = 6, rooms: tuple[str, ...] | None = None
     ) -> None:
-        super().__init__(env)
+        gymnasium.utils.RecordConstructorArgs.__init__(self, max_doors=max_doors, rooms=rooms)
+        gymnasium.Wrapper.__init__(self, env)
         if max_doors < 1:
             raise ValueError(f"FlatFeatures: max_doors must be >= 1, got {max_doors}")
         if rooms is None:
