@@ -93,7 +93,8 @@ def test_flat_features_encoding_and_masks():
     x, info = env.reset(seed=0)
     assert env.observation_space.contains(x)
     n_rooms = len(ROOMS)
-    flags = dict(zip(FlatFeatures.FLAGS, x[n_rooms : n_rooms + len(FlatFeatures.FLAGS)]))
+    flag_bits = x[n_rooms : n_rooms + len(FlatFeatures.FLAGS)]
+    flags = dict(zip(FlatFeatures.FLAGS, flag_bits, strict=True))
     assert x[ROOMS.index("livingroom")] == 1 and x[ROOMS.index("kitchen")] == 0
     assert flags["nonTargetRoom"] == 1 and flags["seeDoors"] == 1 and flags["seeNextPlace"] == 0
     doors = x[-6:]

@@ -1,0 +1,50 @@
+"""The oracle and the fixed-policy agents in real houses."""
+
+from __future__ import annotations
+
+import pytest
+
+from wrra.baselines.agents import OracleAgent, PolicyAgent, evaluate_agent, run_episodes
+from wrra.envs.house_env import HouseEnv
+from wrra.envs.oracle import oracle_route
+from wrra.envs.presets import PRESETS, load_preset
+from wrra.relational.policy import PaperPolicy, RandomPolicy
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+def test_oracle_reaches_the_target_room_of_every_preset(preset):
+    env = HouseEnv(layout=preset)
+    (record,) = run_episodes(env, OracleAgent(), 1)
+    assert record.success
+    assert env.world.current_room() in {
+        r.id for r in load_preset(preset).rooms_of_class(env.layout.target)
+    }
+    # It drives at least the straight-line route and passes the route's doors.
+    assert record.path_length >= oracle_route(env.layout).length - 1e-6
+    passed = [b.args[0] for b in record.actions if b.predicate == "goToNextPlace"]
+    assert len(passed) == len(oracle_route(env.layout).doors)
+
+
+def test_oracle_in_the_paper_house_takes_the_case_study_route():
+    env = HouseEnv(layout="paper")
+    (record,) = run_episodes(env, OracleAgent(), 1)
+    assert [str(b) for b in record.actions] == [
+        "findDoor()",
+        "goToDoor(d1)",
+        "goToNextPlace(p2)",
+        "exploration()",
+    ]
+
+
+def test_policy_agents_are_reproducible_and_evaluate_reports_spl():
+    env = HouseEnv(layout="paper")
+    a = evaluate_agent(env, PolicyAgent(PaperPolicy(), seed=3), 2, seed=5)
+    b = evaluate_agent(env, PolicyAgent(PaperPolicy(), seed=3), 2, seed=5)
+    assert a == b
+    for row in a:
+        assert 0.0 <= row["spl"] <= 1.0
+        if row["success"]:
+            expected = row["oracle_length"] / max(row["path_length"], row["oracle_length"])
+            assert row["spl"] == pytest.approx(expected)
+    rand = run_episodes(HouseEnv(layout="paper", max_behaviors=8), PolicyAgent(RandomPolicy()), 2)
+    assert all(r.behaviors <= 8 for r in rand)
