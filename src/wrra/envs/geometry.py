@@ -227,16 +227,15 @@ class StaticGeometry:
             qr = self.rooms[q].rect
             keep |= _overlaps(aabb, (qr.x0 - pad, qr.y0 - pad, qr.x1 + pad, qr.y1 + pad))
         keep &= _overlaps(aabb, reach)
-        obj_rooms = np.array([o.room in near for o in self.objects], dtype=bool)
+        # One extra False at the end, so that walls (owner -1) index something.
+        obj_rooms = np.array([o.room in near for o in self.objects] + [False], dtype=bool)
         is_obj, owner = self.boxes.is_object, self.boxes.owner
-        keep &= ~is_obj | obj_rooms[np.maximum(owner, 0)]
-        mine = np.array([o.room == rid for o in self.objects], dtype=bool)
-        local = _overlaps(aabb, (rect.x0, rect.y0, rect.x1, rect.y1)) & (
-            ~is_obj | mine[np.maximum(owner, 0)]
-        )
+        keep &= ~is_obj | obj_rooms[owner]
+        mine = np.array([o.room == rid for o in self.objects] + [False], dtype=bool)
+        local = _overlaps(aabb, (rect.x0, rect.y0, rect.x1, rect.y1)) & (~is_obj | mine[owner])
         reach_objs = {int(k) for k in owner[keep & is_obj]}
         p_owner = self.object_point_owner
-        p_local = mine[p_owner] if len(p_owner) else np.zeros(0, dtype=bool)
+        p_local = mine[p_owner]
         p_far = np.isin(p_owner, sorted(reach_objs)) & ~p_local
         doors = self.room_doors[rid]
         dpts, downer = [], []

@@ -74,6 +74,22 @@ class _Drive:
         self.v, self.w = state
 
 
+class _Contacts:
+    """Counts the robot's contacts through pymunk's begin/separate callbacks."""
+
+    def __init__(self) -> None:
+        self.touching = 0
+        self.events = 0
+
+    def begin(self, arbiter: Any, space: Any, data: Any) -> None:
+        self.touching += 1
+        self.events += 1
+
+    def separate(self, arbiter: Any, space: Any, data: Any) -> None:
+        self.touching -= 1
+        self.events += 1
+
+
 class World:
     """A robot in a house: physics, sensors and the four behaviors.
 
@@ -106,8 +122,17 @@ class World:
         self.config = config
         self.rng = rng if rng is not None else np.random.default_rng(0)
         self._attach()
-        self._space, self._body, self._drive = self._build_space()
-        x, y = layout.start.pose[0], layout.start.pose[1]
+        x, y, th = (float(v) for v in layout.start.pose)
+        self._space, self._body, self._drive, self._contacts = self._build_space(
+            (x, y, th, 0.0, 0.0)
+        )
+        # Pickling rebuilds the space from the last tick without contacts (``_clean``:
+        # x, y, angle, v, w) and replays the drive commands since (``_log``): pymunk's
+        # cached contacts cannot be restored exactly, a contact-free state can.
+        self._clean = (x, y, th, 0.0, 0.0)
+        self._log: list[tuple[float, float]] = []
+        self._dirty_until = -1
+        self._events_seen = 0
         self.total_ticks = 0
         self.path_length = 0.0
         self.trajectory: list[tuple[float, float]] = [(float(x), float(y))]
@@ -139,6 +164,8 @@ class World:
         self._p_laser = c.period_ticks(c.laser_rate_hz)
         self._p_odom = c.period_ticks(c.odometer_rate_hz)
         self._h = c.dt_s / c.substeps
+        # Cached contacts outlive a separation by the space's persistence (3 steps).
+        self._persist_ticks = math.ceil(5 / c.substeps)
         self._dv = c.max_linear_accel_mps2 * c.dt_s
         self._dw = c.max_angular_accel_radps2 * c.dt_s
         self._window = None
@@ -160,7 +187,10 @@ class World:
         except (ImportError, OSError, WrraError):  # no usable knowledge base here
             return tuple(sorted({o.object_class for o in self.layout.objects}))
 
-    def _build_space(self) -> tuple[Any, Any, _Drive]:
+    def _build_space(
+        self, state: tuple[float, float, float, float, float]
+    ) -> tuple[Any, Any, _Drive, _Contacts]:
+        """A new space with the robot at rest-free ``state = (x, y, angle, v, w)``."""
         import pymunk
 
         c = self.config
@@ -184,30 +214,36 @@ class World:
         space.add(*shapes)
         # An infinite moment: contacts never turn the base, only the drive does.
         body = pymunk.Body(c.robot_mass_kg, float("inf"))
-        x, y, th = self.layout.start.pose
-        body.position = (float(x), float(y))
-        body.angle = float(th)
+        x, y, th, v, w = state
+        body.position = (x, y)
+        body.angle = th
+        # After a contact-free step the velocity function's output is the velocity.
+        body.velocity = (v * math.cos(th), v * math.sin(th))
+        body.angular_velocity = w
         disc = pymunk.Circle(body, c.robot_radius_m)
         disc.friction = 0.0
         disc.elasticity = 0.0
         drive = _Drive()
+        drive.v, drive.w = v, w
         body.velocity_func = drive
         space.add(body, disc)
-        return space, body, drive
+        contacts = _Contacts()
+        space.on_collision(None, None, begin=contacts.begin, separate=contacts.separate)
+        return space, body, drive, contacts
 
     def __getstate__(self) -> dict[str, Any]:
-        state = {k: v for k, v in self.__dict__.items() if k not in _DERIVED}
-        # pymunk pickles the space with the robot body, its velocity function (a
-        # picklable _Drive) and the cached contacts, so a copy continues exactly.
-        return state
+        return {k: v for k, v in self.__dict__.items() if k not in _DERIVED}
 
     def __setstate__(self, state: dict[str, Any]) -> None:
-        import pymunk
-
         self.__dict__.update(state)
-        self._body = next(b for b in self._space.bodies if b.body_type == pymunk.Body.DYNAMIC)
-        self._drive = self._body.velocity_func
         self._attach()
+        self._space, self._body, self._drive, self._contacts = self._build_space(self._clean)
+        step, h, drive = self._space.step, self._h, self._drive
+        for v, w in self._log:
+            drive.v, drive.w = v, w
+            for _ in range(self.config.substeps):
+                step(h)
+        self._events_seen = self._contacts.events
 
     # -- state ---------------------------------------------------------------------
 
@@ -330,6 +366,16 @@ class World:
         self.path_length += math.hypot(x - px, y - py)
         self.trajectory.append((x, y))
         t = self.total_ticks = self.total_ticks + 1
+        contacts = self._contacts
+        if contacts.touching or contacts.events != self._events_seen:
+            self._events_seen = contacts.events
+            self._dirty_until = t + self._persist_ticks
+        if t > self._dirty_until:
+            self._clean = (x, y, self._body.angle, d.v, d.w)
+            if self._log:
+                self._log = []
+        else:
+            self._log.append((d.v, d.w))
         x0, y0, x1, y1 = self._room_box
         if not (x0 <= x <= x1 and y0 <= y <= y1):
             self._moved_room(x, y)
@@ -415,7 +461,8 @@ class World:
 
 _DERIVED = frozenset(
     {"_geo", "_sensors", "_body", "_drive", "_window", "_p_obj", "_p_door", "_p_laser"}
-    | {"_p_odom", "_h", "_dv", "_dw", "_next_frame", "_room_box"}
+    | {"_p_odom", "_h", "_dv", "_dw", "_next_frame", "_room_box", "_space", "_contacts"}
+    | {"_persist_ticks"}
 )
 
 

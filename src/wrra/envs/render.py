@@ -1,0 +1,229 @@
+"""Drawing the house without a display (matplotlib's Agg canvas), and a pygame window.
+
+:func:`render_world` returns an ``(H, W, 3)`` ``uint8`` image of the walls (door
+gaps left open and labelled), the furniture with its class labels, the robot's
+trajectory, the robot and the cones of its cameras. :class:`HumanWindow` shows such
+frames in a window; pygame is imported only there, and its absence raises
+:class:`MissingExtraError` naming the ``render`` extra.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from wrra.errors import WrraError
+
+if TYPE_CHECKING:
+    from wrra.envs.world import World
+
+__all__ = ["HumanWindow", "MissingExtraError", "render_episode", "render_world", "save_png"]
+
+_ROOM_FILL = "#f4f1ea"
+_WALL = "#333333"
+_OBJECT = "#c9a66b"
+_ROBOT = "#2b6cb0"
+_OBJECT_CONE = "#48bb78"
+_DOOR_CONE = "#ed8936"
+_TRAJECTORY = "#e53e3e"
+
+
+class MissingExtraError(WrraError, ImportError):
+    """An optional dependency is missing; the message names the extra to install."""
+
+
+def render_world(
+    world: World,
+    width: int = 640,
+    *,
+    title: str | None = None,
+    cones: bool = True,
+    trajectory: bool = True,
+    labels: bool = True,
+) -> np.ndarray:
+    """Draw ``world`` as an ``(H, W, 3)`` ``uint8`` image ``width`` pixels wide.
+
+    Args:
+        world: The world to draw.
+        width: Image width in pixels; the height follows the house's aspect ratio.
+        title: Text above the plan (the layout's name and the robot's room if None).
+        cones: Draw the cameras' fields of view.
+        trajectory: Draw the path driven so far.
+        labels: Write object classes and door ids.
+    """
+    if not isinstance(width, int) or width < 64:
+        raise ValueError(f"render_world: width must be an integer >= 64, got {width!r}")
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Circle, Polygon, Rectangle, Wedge
+
+    geo = world.geometry
+    b = geo.bounds
+    pad = 0.4
+    span_x, span_y = b.width + 2 * pad, b.height + 2 * pad
+    dpi = 100
+    height = max(64, round(width * (span_y + 0.5) / span_x))
+    fig = Figure(figsize=(width / dpi, height / dpi), dpi=dpi)
+    canvas = FigureCanvasAgg(fig)
+    ax = fig.add_axes((0.0, 0.0, 1.0, span_y / (span_y + 0.5)))
+    ax.set_xlim(b.x0 - pad, b.x1 + pad)
+    ax.set_ylim(b.y0 - pad, b.y1 + pad)
+    ax.set_aspect("equal")
+    ax.axis("off")
+    font = max(5.0, width / 110.0)
+
+    for room in world.layout.rooms:
+        r = room.rect
+        ax.add_patch(Rectangle((r.x0, r.y0), r.width, r.height, color=_ROOM_FILL, zorder=0))
+        if labels:
+            ax.text(
+                r.x0 + 0.15,
+                r.y1 - 0.15,
+                f"{room.id} ({room.room_class})",
+                fontsize=font,
+                va="top",
+                ha="left",
+                color="#777777",
+                zorder=1,
+            )
+    line_w = max(1.0, geo.wall_radius * 2 * width / span_x * 72 / dpi)
+    for x0, y0, x1, y1 in geo.walls:
+        ax.plot([x0, x1], [y0, y1], color=_WALL, linewidth=line_w, solid_capstyle="round", zorder=3)
+    if labels:
+        for did, dg in geo.doors.items():
+            ax.text(
+                *dg.center, did, fontsize=font, ha="center", va="center", color="#2f855a", zorder=4
+            )
+    for o in world.layout.objects:
+        ax.add_patch(Polygon(list(o.corners()), closed=True, color=_OBJECT, ec="#7b5e2b", zorder=2))
+        if labels:
+            ax.text(
+                o.pose[0],
+                o.pose[1],
+                o.object_class,
+                fontsize=font * 0.85,
+                ha="center",
+                va="center",
+                zorder=4,
+            )
+
+    if trajectory and len(world.trajectory) > 1:
+        pts = np.asarray(world.trajectory)
+        ax.plot(pts[:, 0], pts[:, 1], color=_TRAJECTORY, linewidth=1.5, zorder=5)
+    pose = world.pose
+    c = world.config
+    if cones:
+        deg = math.degrees
+        for off in c.object_camera_offsets_rad:
+            mid, half = pose.theta + off, c.object_camera_fov_rad / 2
+            ax.add_patch(
+                Wedge(
+                    (pose.x, pose.y),
+                    c.object_camera_range_m,
+                    deg(mid - half),
+                    deg(mid + half),
+                    color=_OBJECT_CONE,
+                    alpha=0.12,
+                    zorder=1,
+                )
+            )
+        half = c.door_camera_fov_rad / 2
+        ax.add_patch(
+            Wedge(
+                (pose.x, pose.y),
+                c.door_camera_range_m,
+                deg(pose.theta - half),
+                deg(pose.theta + half),
+                fill=False,
+                ec=_DOOR_CONE,
+                linestyle="--",
+                linewidth=0.8,
+                zorder=1,
+            )
+        )
+    ax.add_patch(Circle((pose.x, pose.y), c.robot_radius_m, color=_ROBOT, zorder=6))
+    ax.plot(
+        [pose.x, pose.x + c.robot_radius_m * math.cos(pose.theta)],
+        [pose.y, pose.y + c.robot_radius_m * math.sin(pose.theta)],
+        color="white",
+        linewidth=1.5,
+        zorder=7,
+    )
+    if title is None:
+        title = (
+            f"{world.layout.name}: robot in {world.current_room()}, target {world.layout.target}"
+        )
+    fig.text(0.5, 1.0 - 0.25 / (span_y + 0.5), title, ha="center", va="center", fontsize=font * 1.2)
+    canvas.draw()
+    image = np.asarray(canvas.buffer_rgba())[..., :3].copy()
+    return image
+
+
+def render_episode(world: World, perception: Any = None, width: int = 640) -> np.ndarray:
+    """A frame for an environment: :func:`render_world` titled with the situation."""
+    title = None
+    situation = getattr(perception, "situation", None)
+    if situation is not None:
+        title = str(situation)
+        if len(title) > 110:
+            title = title[:107] + "..."
+    return render_world(world, width=width, title=title)
+
+
+def save_png(image: np.ndarray, path: str | os.PathLike[str]) -> Path:
+    """Write an ``(H, W, 3)`` ``uint8`` image to ``path`` as PNG, atomically."""
+    import matplotlib.image
+
+    target = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=".render-", suffix=".png", dir=target.parent or ".")
+    os.close(fd)
+    try:
+        matplotlib.image.imsave(tmp, image, format="png")
+        os.replace(tmp, target)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return target
+
+
+class HumanWindow:
+    """A pygame window that shows rgb frames (needs the ``render`` extra)."""
+
+    def __init__(self, title: str = "wrra") -> None:
+        try:
+            import pygame
+        except ImportError as exc:  # pragma: no cover - depends on the installation
+            raise MissingExtraError(
+                "human rendering needs pygame: pip install 'wrra[render]'"
+            ) from exc
+        self._pg = pygame
+        self._title = title
+        self._screen: Any = None
+        self._clock: Any = None
+
+    def show(self, frame: np.ndarray, fps: float | None = None) -> None:
+        """Show one ``(H, W, 3)`` frame, waiting to keep ``fps`` frames per second."""
+        pg = self._pg
+        h, w = frame.shape[:2]
+        if self._screen is None:
+            pg.init()
+            pg.display.set_caption(self._title)
+            self._screen = pg.display.set_mode((w, h))
+            self._clock = pg.time.Clock()
+        pg.event.pump()
+        surface = pg.surfarray.make_surface(np.ascontiguousarray(frame.swapaxes(0, 1)))
+        self._screen.blit(surface, (0, 0))
+        pg.display.flip()
+        if fps:
+            self._clock.tick(fps)
+
+    def close(self) -> None:
+        """Close the window."""
+        if self._screen is not None:
+            self._pg.display.quit()
+            self._screen = None

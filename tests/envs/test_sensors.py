@@ -1,0 +1,169 @@
+"""Sensors: fields of view, ranges, occlusion by walls and furniture, the laser against
+hand-computed distances, rates and noise."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from wrra.envs.config import WorldConfig
+from wrra.envs.layout import Door, HouseLayout, HouseObject, Rect, Room, Start
+from wrra.envs.world import World
+
+
+def layout(objects=(), start=(2.0, 2.0, 0.0), width=4.0) -> HouseLayout:
+    """Rooms a = [0,4]x[0,4] and b = [4,4+width]x[0,4] joined by door d1 at (4, 2)."""
+    return HouseLayout(
+        "sensors",
+        (
+            Room("a", "LivingRoom", Rect(0, 0, 4, 4)),
+            Room("b", "Kitchen", Rect(4, 0, 4 + width, 4)),
+        ),
+        (Door("d1", ("a", "b"), (4.0, 2.0), 0.9),),
+        tuple(objects),
+        Start("a", start),
+        "Kitchen",
+    )
+
+
+def box(oid, room, x, y, w=0.4, d=0.4, cls="Chair", theta=0.0) -> HouseObject:
+    return HouseObject(oid, cls, room, (x, y, theta), (w, d))
+
+
+def seen(world: World) -> set[str]:
+    return {o.object_id for o in world.sense().objects}
+
+
+def test_laser_reads_hand_computed_wall_distances():
+    world = World(layout(start=(2.0, 1.0, math.pi / 2)))
+    laser = world.sense().laser
+    assert laser.shape == (45,)
+    # Beams span [-pi/2, pi/2]: the middle one looks up (+y) at the wall face y = 3.95,
+    # the first one looks along +x at the wall x = 4 (face 3.95, below the door gap).
+    assert laser[22] == pytest.approx(3.95 - 1.0)
+    assert laser[0] == pytest.approx(3.95 - 2.0)
+    assert laser[44] == pytest.approx(2.0 - 0.05)  # along -x to the wall x = 0
+
+
+def test_laser_passes_the_door_gap_and_stops_at_its_range():
+    world = World(layout(start=(2.0, 2.0, 0.0)))
+    laser = world.sense().laser
+    assert laser[22] == pytest.approx(world.config.laser_range_m)  # far wall is 5.95 m away
+    world = World(layout(start=(2.0, 2.0, 0.0)), WorldConfig(laser_range_m=8.0))
+    assert world.sense().laser[22] == pytest.approx(7.95 - 2.0)
+
+
+def test_laser_hits_a_rotated_object():
+    # A 1 x 0.2 board turned by 90 degrees stands across the beam at x = 3.
+    board = box("b1", "a", 3.0, 2.0, w=1.0, d=0.2, theta=math.pi / 2)
+    laser = World(layout([board])).sense().laser
+    assert laser[22] == pytest.approx(3.0 - 0.1 - 2.0)
+
+
+def test_door_camera_sees_only_doors_in_its_field_of_view():
+    ahead = World(layout(start=(2.0, 2.0, 0.0))).sense()
+    assert ahead.door_ids == ("d1",)
+    door = ahead.doors[0]
+    assert door.range == pytest.approx(2.0) and door.bearing == pytest.approx(0.0)
+    # At 40 degrees the gap's near edge is inside the door camera's +-45 degrees, at 60
+    # degrees (0.13 rad off for the nearest marker) all of it is outside.
+    assert World(layout(start=(2.0, 2.0, math.radians(40)))).sense().door_ids == ("d1",)
+    assert World(layout(start=(2.0, 2.0, math.radians(60)))).sense().doors == ()
+    assert World(layout(start=(2.0, 2.0, math.pi))).sense().doors == ()
+
+
+def test_door_camera_reports_only_doors_of_the_current_room():
+    # From room b looking away from d1 there is nothing; looking at it, d1 (b's door too).
+    two = HouseLayout(
+        "three",
+        (
+            Room("a", "LivingRoom", Rect(0, 0, 4, 4)),
+            Room("b", "Kitchen", Rect(4, 0, 8, 4)),
+            Room("c", "Hallway", Rect(8, 0, 12, 4)),
+        ),
+        (Door("d1", ("a", "b"), (4.0, 2.0), 0.9), Door("d2", ("b", "c"), (8.0, 2.0), 0.9)),
+        (),
+        Start("a", (2.0, 2.0, 0.0)),
+        "Kitchen",
+    )
+    # d2 lies straight ahead and in range, seen through d1, but it is not a door of a.
+    assert World(two, WorldConfig(door_camera_range_m=10.0)).sense().door_ids == ("d1",)
+
+
+def test_walls_hide_objects_and_door_gaps_show_them():
+    behind_wall = box("hidden", "b", 6.0, 3.5)
+    through_door = box("visible", "b", 6.0, 2.0)
+    assert seen(World(layout([behind_wall, through_door]))) == {"visible"}
+
+
+def test_objects_hide_objects():
+    front = box("front", "a", 2.6, 2.0, w=0.4, d=0.6)
+    back = box("back", "a", 3.4, 2.0, w=0.2, d=0.2)
+    assert seen(World(layout([front, back], start=(1.0, 2.0, 0.0)))) == {"front"}
+    # Moved sideways, the small box is in sight again.
+    moved = box("back", "a", 3.4, 3.0, w=0.2, d=0.2)
+    assert seen(World(layout([front, moved], start=(1.0, 2.0, 0.0)))) == {"front", "back"}
+
+
+def test_object_cameras_field_of_view_and_range():
+    behind = box("behind", "a", 0.6, 2.0)
+    assert seen(World(layout([behind], start=(2.0, 2.0, 0.0)))) == set()
+    # Both cameras look +-0.35 rad with +-35 degrees each: 1.5 rad to the left is outside.
+    left = box("left", "a", 2.0 + 1.5 * math.cos(1.5), 2.0 + 1.5 * math.sin(1.5))
+    assert seen(World(layout([left], start=(2.0, 2.0, 0.0)))) == set()
+    near = box("near", "b", 6.9, 2.0)
+    far = box("far", "b", 9.5, 2.0)
+    result = World(layout([near, far], start=(1.0, 2.0, 0.0), width=6.0)).sense()
+    # near is 5.9 m away, far 8.5 m: beyond the 6 m range.
+    assert {o.object_id for o in result.objects} == {"near"}
+
+
+def test_detection_fields_and_camera_names():
+    obj = box("chair1", "a", 3.0, 2.0 + math.tan(0.5))
+    det = World(layout([obj])).sense().objects[0]
+    assert det.object_class == "Chair" and det.camera == "object_left"
+    assert det.bearing == pytest.approx(0.5)
+    assert det.range == pytest.approx(1.0 / math.cos(0.5))
+
+
+def test_sensors_run_at_their_rates():
+    world = World(layout([box("c1", "a", 3.0, 2.0)], start=(2.0, 2.0, 0.0)))
+    period = world.config.period_ticks(world.config.object_camera_rate_hz)
+    frames = [world.tick(0.0, 0.0) for _ in range(3 * period)]
+    assert [i + 1 for i, f in enumerate(frames) if f] == [period, 2 * period, 3 * period]
+
+
+def test_without_detections_nothing_is_reported():
+    cfg = WorldConfig(detection_probability=0.0)
+    percept = World(layout([box("c1", "a", 3.0, 2.0)]), cfg).sense()
+    assert percept.objects == () and percept.doors == ()
+
+
+def test_false_detections_use_the_given_classes_and_fresh_ids():
+    cfg = WorldConfig(false_detection_rate=3.0, false_detection_classes=("Toaster", "Bathtub"))
+    world = World(layout(), cfg, rng=np.random.default_rng(1))
+    dets = [d for _ in range(5) for d in world.sense().objects]
+    assert dets, "a rate of 3 per frame over 5 frames gives detections"
+    assert {d.object_class for d in dets} <= {"Toaster", "Bathtub"}
+    ids = [d.object_id for d in dets]
+    assert len(set(ids)) == len(ids) and all(i.startswith("false") for i in ids)
+    half = cfg.object_camera_fov_rad / 2
+    for d in dets:
+        assert any(abs(d.bearing - off) <= half + 1e-9 for off in cfg.object_camera_offsets_rad)
+
+
+def test_noise_spreads_ranges_and_odometry_around_the_truth():
+    cfg = WorldConfig(range_noise_m=0.2, odometer_noise_m=0.1)
+    world = World(layout([box("c1", "a", 3.0, 2.0)]), cfg, rng=np.random.default_rng(0))
+    ranges, xs = [], []
+    for _ in range(300):
+        p = world.sense()
+        ranges.append(p.objects[0].range)
+        xs.append(p.pose.x)
+    assert np.mean(ranges) == pytest.approx(1.0, abs=0.05)
+    assert np.std(ranges) == pytest.approx(0.2, rel=0.2)
+    assert np.mean(xs) == pytest.approx(2.0, abs=0.03)
+    assert np.std(xs) == pytest.approx(0.1, rel=0.2)
+    assert world.pose.x == 2.0  # the true pose is untouched
