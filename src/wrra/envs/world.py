@@ -164,13 +164,15 @@ class World:
         self._p_laser = c.period_ticks(c.laser_rate_hz)
         self._p_odom = c.period_ticks(c.odometer_rate_hz)
         self._h = c.dt_s / c.substeps
+        self._substeps = c.substeps
         # Cached contacts outlive a separation by the space's persistence (3 steps).
         self._persist_ticks = math.ceil(5 / c.substeps)
         self._dv = c.max_linear_accel_mps2 * c.dt_s
         self._dw = c.max_angular_accel_radps2 * c.dt_s
         self._window = None
         t = getattr(self, "total_ticks", 0)
-        self._next_frame = min((t // p + 1) * p for p in (self._p_laser, self._p_obj, self._p_door))
+        periods = (self._p_laser, self._p_obj, self._p_door, self._p_odom)
+        self._next_frame = min((t // p + 1) * p for p in periods)
         if hasattr(self, "_room"):
             self._set_room(self._room)
 
@@ -358,9 +360,11 @@ class World:
         dv, dw = v - d.v, w - d.w
         d.v += self._dv if dv > self._dv else -self._dv if dv < -self._dv else dv
         d.w += self._dw if dw > self._dw else -self._dw if dw < -self._dw else dw
-        step = self._space.step
-        for _ in range(c.substeps):
-            step(self._h)
+        if self._substeps == 1:
+            self._space.step(self._h)
+        else:
+            for _ in range(self._substeps):
+                self._space.step(self._h)
         x, y = self._body.position
         px, py = self.trajectory[-1]
         self.path_length += math.hypot(x - px, y - py)
@@ -379,14 +383,17 @@ class World:
         x0, y0, x1, y1 = self._room_box
         if not (x0 <= x <= x1 and y0 <= y <= y1):
             self._moved_room(x, y)
-        if t % self._p_odom == 0:
-            self._odom = self._sensors.odometer(x, y, self._body.angle, self.rng)
         if t < self._next_frame:
             return False
+        periods = (self._p_laser, self._p_obj, self._p_door, self._p_odom)
+        self._next_frame = min((t // p + 1) * p for p in periods)
+        if t % self._p_odom == 0:
+            self._odom = self._sensors.odometer(x, y, self._body.angle, self.rng)
         lz, ob, do = t % self._p_laser == 0, t % self._p_obj == 0, t % self._p_door == 0
-        self._next_frame = min((t // p + 1) * p for p in (self._p_laser, self._p_obj, self._p_door))
-        self._read(laser=lz, objects=ob, doors=do)
-        return True
+        if lz or ob or do:
+            self._read(laser=lz, objects=ob, doors=do)
+            return True
+        return False
 
     def _set_room(self, room: str) -> None:
         self._room = room
@@ -462,7 +469,7 @@ class World:
 _DERIVED = frozenset(
     {"_geo", "_sensors", "_body", "_drive", "_window", "_p_obj", "_p_door", "_p_laser"}
     | {"_p_odom", "_h", "_dv", "_dw", "_next_frame", "_room_box", "_space", "_contacts"}
-    | {"_persist_ticks"}
+    | {"_persist_ticks", "_substeps"}
 )
 
 
