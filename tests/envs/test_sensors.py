@@ -11,6 +11,7 @@ import pytest
 from wrra.envs.config import WorldConfig
 from wrra.envs.layout import Door, HouseLayout, HouseObject, Rect, Room, Start
 from wrra.envs.world import World
+from wrra.errors import ConfigError
 
 
 def layout(objects=(), start=(2.0, 2.0, 0.0), width=4.0) -> HouseLayout:
@@ -95,7 +96,16 @@ def test_door_camera_reports_only_doors_of_the_current_room():
 def test_walls_hide_objects_and_door_gaps_show_them():
     behind_wall = box("hidden", "b", 6.0, 3.5)
     through_door = box("visible", "b", 6.0, 2.0)
-    assert seen(World(layout([behind_wall, through_door]))) == {"visible"}
+    see_through = WorldConfig(object_cameras_see_other_rooms=True)
+    assert seen(World(layout([behind_wall, through_door]), see_through)) == {"visible"}
+
+
+def test_by_default_object_cameras_report_only_the_current_rooms_objects():
+    here = box("here", "a", 3.0, 2.0, w=0.3, d=0.3)
+    through_door = box("there", "b", 6.0, 2.0)
+    assert seen(World(layout([here, through_door]))) == {"here"}
+    with pytest.raises(ConfigError, match="object_cameras_see_other_rooms"):
+        WorldConfig(object_cameras_see_other_rooms=1)
 
 
 def test_objects_hide_objects():
@@ -115,7 +125,8 @@ def test_object_cameras_field_of_view_and_range():
     assert seen(World(layout([left], start=(2.0, 2.0, 0.0)))) == set()
     near = box("near", "b", 6.9, 2.0)
     far = box("far", "b", 9.5, 2.0)
-    result = World(layout([near, far], start=(1.0, 2.0, 0.0), width=6.0)).sense()
+    see_through = WorldConfig(object_cameras_see_other_rooms=True)
+    result = World(layout([near, far], start=(1.0, 2.0, 0.0), width=6.0), see_through).sense()
     # near is 5.9 m away, far 8.5 m: beyond the 6 m range.
     assert {o.object_id for o in result.objects} == {"near"}
 

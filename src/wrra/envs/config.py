@@ -86,6 +86,12 @@ class WorldConfig:
     """Object camera frames per simulated second (rounded to whole ticks)."""
 
     # -- door camera -----------------------------------------------------------
+    object_cameras_see_other_rooms: bool = False
+    """Whether the object cameras report objects of other rooms seen through an open
+    door. Off by default: the robot attributes every object it sees to the place it is
+    in (the paper's place inference), so a glimpse of the kitchen's fridge from the
+    hallway would make it believe it is in the kitchen. Object markers are read, like
+    door markers, only inside their own room."""
     door_camera_fov_rad: float = math.radians(90.0)
     """Full field of view of the door camera in radians, centred on the heading."""
     door_camera_range_m: float = 8.0
@@ -160,6 +166,12 @@ class WorldConfig:
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
+            if f.name in _BOOL_FIELDS:
+                if not isinstance(value, bool):
+                    raise ConfigError(
+                        f"WorldConfig.{f.name}: expected true or false, got {value!r}"
+                    )
+                continue
             if f.name in _TUPLE_FIELDS:
                 if isinstance(value, list):
                     value = tuple(value)
@@ -220,6 +232,7 @@ class WorldConfig:
 
 
 _TUPLE_FIELDS = ("object_camera_offsets_rad", "false_detection_classes")
+_BOOL_FIELDS = ("object_cameras_see_other_rooms",)
 _RATE_FIELDS = ("object_camera_rate_hz", "door_camera_rate_hz", "laser_rate_hz", "odometer_rate_hz")
 _RULES: dict[str, str] = {
     "dt_s": _POSITIVE,

@@ -200,7 +200,7 @@ class SensorSuite:
                 owners = view.point_owner[clear].tolist()
                 for owner, k in zip(owners, cam[clear].tolist(), strict=True):
                     seen[owner] = min(seen.get(owner, k), k)
-            obj_out = self._object_detections(seen, x, y, th, rng, false_ids)
+            obj_out = self._object_detections(seen, view.room, x, y, th, rng, false_ids)
         door_out: tuple[DoorDetection, ...] | None = None
         if doors:
             visible: list[int] = []
@@ -237,6 +237,7 @@ class SensorSuite:
     def _object_detections(
         self,
         seen: dict[int, int],
+        room: str,
         x: float,
         y: float,
         th: float,
@@ -246,10 +247,13 @@ class SensorSuite:
         c = self.config
         geo = self.geometry
         out = []
+        other_rooms = c.object_cameras_see_other_rooms
         for k in sorted(seen):
+            o = geo.objects[k]
+            if not other_rooms and o.room != room:
+                continue
             if self.noisy_detection and rng.random() >= c.detection_probability:
                 continue
-            o = geo.objects[k]
             ox, oy = self.object_centers[k]
             b = (math.atan2(oy - y, ox - x) - th + math.pi) % _TWO_PI - math.pi
             r = math.hypot(ox - x, oy - y)

@@ -27,6 +27,12 @@ class ClassHierarchy:
                 parents.setdefault(sup, set())
         self._parents = MappingProxyType({k: tuple(sorted(v)) for k, v in sorted(parents.items())})
 
+    def __getstate__(self) -> dict:
+        return {"_parents": dict(self._parents)}
+
+    def __setstate__(self, state: dict) -> None:
+        self._parents = MappingProxyType(state["_parents"])
+
     @property
     def classes(self) -> tuple[str, ...]:
         """Every class named in the hierarchy, sorted."""

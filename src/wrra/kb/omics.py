@@ -149,6 +149,29 @@ class OmicsKB:
             constants.setdefault(constant_name(room), []).append(room)
         self._constants = MappingProxyType(constants)
 
+    # Pickling: the shipped KB (in every env) travels as "load it again", others as
+    # their state with the read-only mappings turned into dicts.
+    _shipped_key: tuple[str | None, float] | None = None
+
+    def __reduce__(self):
+        if self._shipped_key is not None:
+            return (_load_shipped, self._shipped_key)
+        return super().__reduce__()
+
+    def __getstate__(self) -> dict:
+        state = dict(self.__dict__)
+        for key, value in state.items():
+            if isinstance(value, MappingProxyType):
+                state[key] = dict(value)
+        state["_resolve"] = None  # a bound method of this object
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        for key in ("_room_index", "_object_index", "_constants"):
+            state[key] = MappingProxyType(state[key])
+        self.__dict__.update(state)
+        self._resolve = self.resolve
+
     def _compute(self, table: np.ndarray) -> None:
         lam = self._lam
         n_rooms, n_objects = table.shape
@@ -643,4 +666,6 @@ def shipped_files(folder: str | os.PathLike[str] | None = None) -> tuple[Path, .
 def _load_shipped(wrra_data: str | None, lam: float) -> OmicsKB:
     # Keyed by $WRRA_DATA (which moves the data folder) and λ. lru_cache keeps no
     # exceptions, so a failed load is retried on the next call.
-    return OmicsKB.from_rdf(*shipped_files(), lam=lam)
+    kb = OmicsKB.from_rdf(*shipped_files(), lam=lam)
+    kb._shipped_key = (wrra_data, lam)
+    return kb
