@@ -385,13 +385,35 @@ def plan_route(world: World, goal: tuple[float, float]) -> tuple[tuple[float, fl
 
 def free_centre(world: World, room: str) -> tuple[float, float]:
     """The free planning cell nearest to the room's centre."""
+    return free_point(world, room, world._geo.view(room).rect.center)
+
+
+def free_point(world: World, room: str, point: tuple[float, float]) -> tuple[float, float]:
+    """The free planning cell of ``room`` nearest to ``point``."""
     view = world._geo.view(room)
     xs, ys, free = _grid(world, view)
-    centre = view.rect.center
-    cell = _nearest_free(xs, ys, free, centre)
+    cell = _nearest_free(xs, ys, free, point)
     if cell is None:
-        return centre
+        return point
     return (float(xs[cell[1]]), float(ys[cell[0]]))
+
+
+def look_points(world: World, room: str) -> list[tuple[float, float]]:
+    """Where exploration turns around in a large room: its centre, or in a long room
+    (long side over twice ``large_room_m``) the quarter points of its long axis, so
+    that the cameras' range covers the far ends too."""
+    rect = world._geo.rooms[room].rect
+    cx, cy = rect.center
+    if max(rect.width, rect.height) <= 2 * world.config.large_room_m:
+        return [free_centre(world, room)]
+    if rect.width >= rect.height:
+        raw = [(rect.x0 + rect.width / 4, cy), (rect.x1 - rect.width / 4, cy)]
+    else:
+        raw = [(cx, rect.y0 + rect.height / 4), (cx, rect.y1 - rect.height / 4)]
+    x, y = world._body.position
+    # The nearer end first, so the robot sweeps the room once.
+    raw.sort(key=lambda p: math.hypot(p[0] - x, p[1] - y))
+    return [free_point(world, room, p) for p in raw]
 
 
 def _door_frame(
@@ -469,11 +491,11 @@ def explore(world: World) -> BehaviorResult:
         execute(run, Turn(_TWO_PI))
         rect = world._geo.rooms[world._room].rect
         if max(rect.width, rect.height) > world.config.large_room_m:
-            centre = free_centre(world, world._room)
-            x, y = world._body.position
-            if math.hypot(centre[0] - x, centre[1] - y) > 0.5:
-                execute(run, Drive(plan_route(world, centre)))
-                execute(run, Turn(_TWO_PI))
+            for point in look_points(world, world._room):
+                x, y = world._body.position
+                if math.hypot(point[0] - x, point[1] - y) > 0.5:
+                    execute(run, Drive(plan_route(world, point)))
+                    execute(run, Turn(_TWO_PI))
         _brake(run)
         result = run.finish(Outcome.SUCCEEDED, "")
         if result.objects_seen:

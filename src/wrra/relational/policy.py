@@ -401,12 +401,14 @@ class Rule:
 #: wins. Rules marked "paper" are stated in the paper; the others are ours, so that
 #: the robot can backtrack and finish in any house.
 PAPER_RULES: tuple[Rule, ...] = (
-    # paper, situation 4: nothing seen in a new place yet.
-    Rule.parse("inUnknownRoom()", "exploration()"),
     # paper, situation 3: at an unvisited door, the next place in view.
     Rule.parse("seeNonVisitedDoor(Y) ∧ seeNextPlace(Z)", "goToNextPlace(Z)"),
     # paper, situation 2: an unvisited door in view.
     Rule.parse("seeNonVisitedDoor(Y)", "goToDoor(Y)"),
+    # paper, situation 4: nothing seen in a new place yet. After the rules above, so
+    # that a place whose exploration found no object is left through its doors
+    # (the door atoms appear once it has been explored).
+    Rule.parse("inUnknownRoom()", "exploration()"),
     # paper, situation 1 (and ours: doors known but no unvisited one in view).
     Rule.parse("notAllDoorsVisited()", "findDoor()"),
     # ours: every door of this place was used; backtrack through one.
