@@ -348,3 +348,9 @@ def test_csv_lines_count_quoted_cells_that_span_lines(tmp_path):
     path.write_text(text)
     with pytest.raises(ResultsFormatError, match=r"line 4, column 'success'"):
         read_rows(path)
+
+
+def test_a_carriage_return_in_a_name_round_trips(tmp_path):
+    rows = [replace(ROWS[0], method="0\r0", house="a\r\nb")]
+    path = write_csv(rows, tmp_path / "r.csv")
+    assert read_rows(path) == rows

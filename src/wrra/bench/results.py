@@ -132,6 +132,7 @@ def _check(column: str, value: Any) -> None:
             raise ResultsFormatError(
                 f"column {column!r}: expected a non-empty string, got {value!r}"
             )
+
         if column == "phase" and value not in PHASES:
             raise ResultsFormatError(
                 f"column 'phase': expected one of {', '.join(PHASES)}, got {value!r}"
@@ -191,7 +192,9 @@ def _csv_cell(value: Any) -> str:
 
 def _csv_text(rows: Sequence[EpisodeRow]) -> str:
     buf = io.StringIO()
-    writer = csv.writer(buf, lineterminator="\n")
+    # RFC 4180's "\r\n": csv quotes a cell holding any terminator character, so a
+    # lone "\r" in a name is quoted too (with "\n" alone it was not, and broke rows).
+    writer = csv.writer(buf, lineterminator="\r\n")
     writer.writerow(COLUMNS)
     for row in rows:
         writer.writerow([_csv_cell(v) for v in row.to_dict().values()])
