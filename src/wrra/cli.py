@@ -12,6 +12,12 @@ import importlib
 import sys
 from collections.abc import Sequence
 
+# Commands import it from here; it lives in wrra.errors so that ``python -m wrra.cli``
+# (where this module is __main__) catches the same class.
+from wrra.errors import CommandError, WrraError
+
+__all__ = ["COMMANDS", "CommandError", "build_parser", "main"]
+
 # name -> (module, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
     "kb": ("wrra.commands.kb", "query the commonsense knowledge base"),
@@ -23,10 +29,6 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "transfer": ("wrra.commands.transfer", "transfer an abstract policy to unseen houses"),
     "bench": ("wrra.commands.bench", "run benchmarks"),
 }
-
-
-class CommandError(Exception):
-    """A user-facing failure of a command: printed as one line, exit code 2."""
 
 
 def build_parser(argv: Sequence[str] = ()) -> argparse.ArgumentParser:
@@ -50,7 +52,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     module = importlib.import_module(args._module)
     try:
         return int(module.run(args) or 0)
-    except CommandError as exc:
+    except (CommandError, WrraError) as exc:
+        # Bad input named by the library: one line, never a traceback.
         print(f"wrra {args.command}: error: {exc}", file=sys.stderr)
         return 2
 

@@ -28,3 +28,7 @@ class ConfigError(WrraError, ValueError):
 
 class PolicyFormatError(WrraError, ValueError):
     """A saved policy file is malformed or of an unsupported format version."""
+
+
+class CommandError(WrraError):
+    """A user-facing failure of a ``wrra`` command: printed as one line, exit code 2."""
