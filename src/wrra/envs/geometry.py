@@ -169,7 +169,7 @@ class StaticGeometry:
         }
         self.objects = tuple(layout.objects)
         self.object_index = {o.id: i for i, o in enumerate(self.objects)}
-        self.walls = _wall_segments(layout, self.doors, self.wall_radius)
+        self.walls = _wall_segments(layout, self.wall_radius)
         self._build_boxes()
         self.views = {rid: self._room_view(rid, max_range) for rid in self.room_ids}
         #: Caches of the planner (``wrra.envs.actuation``), filled lazily.
@@ -406,61 +406,11 @@ def _door_geometry(layout: HouseLayout, door_id: str) -> DoorGeometry:
     return DoorGeometry(door.id, (a, b), center, door.width, axis, (normals[0], normals[1]))
 
 
-def _union(intervals: list[tuple[float, float]]) -> list[tuple[float, float]]:
-    out: list[tuple[float, float]] = []
-    for lo, hi in sorted(intervals):
-        if out and lo <= out[-1][1] + 1e-9:
-            out[-1] = (out[-1][0], max(out[-1][1], hi))
-        else:
-            out.append((lo, hi))
-    return out
-
-
-def _subtract(
-    intervals: list[tuple[float, float]], gaps: list[tuple[float, float]]
-) -> list[tuple[float, float]]:
-    out = []
-    for lo, hi in intervals:
-        pieces = [(lo, hi)]
-        for glo, ghi in gaps:
-            nxt = []
-            for plo, phi in pieces:
-                if ghi <= plo or glo >= phi:
-                    nxt.append((plo, phi))
-                    continue
-                if glo > plo:
-                    nxt.append((plo, glo))
-                if ghi < phi:
-                    nxt.append((ghi, phi))
-            pieces = nxt
-        out.extend(p for p in pieces if p[1] - p[0] > 1e-6)
-    return out
-
-
-def _wall_segments(
-    layout: HouseLayout, doors: dict[str, DoorGeometry], radius: float
-) -> np.ndarray:
+def _wall_segments(layout: HouseLayout, radius: float) -> np.ndarray:
     """Wall centre-line segments ``(x0, y0, x1, y1)``, each shared wall once.
 
     A door cuts ``width + 2 * radius`` out of the centre line, so that the rounded ends
     of the wall segments leave exactly ``width`` metres clear.
     """
-    lines: dict[tuple[str, float], list[tuple[float, float]]] = {}
-    for r in layout.rooms:
-        q = r.rect
-        lines.setdefault(("x", q.x0), []).append((q.y0, q.y1))
-        lines.setdefault(("x", q.x1), []).append((q.y0, q.y1))
-        lines.setdefault(("y", q.y0), []).append((q.x0, q.x1))
-        lines.setdefault(("y", q.y1), []).append((q.x0, q.x1))
-    gaps: dict[tuple[str, float], list[tuple[float, float]]] = {}
-    for dg in doors.values():
-        along = dg.center[1] if dg.axis == "x" else dg.center[0]
-        coord = dg.center[0] if dg.axis == "x" else dg.center[1]
-        half = dg.width / 2.0 + radius
-        gaps.setdefault((dg.axis, coord), []).append((along - half, along + half))
-    segs = []
-    for key in sorted(lines):
-        axis, c = key
-        for lo, hi in _subtract(_union(lines[key]), sorted(gaps.get(key, []))):
-            segs.append((c, lo, c, hi) if axis == "x" else (lo, c, hi, c))
+    segs = [(p[0], p[1], q[0], q[1]) for p, q in layout.wall_segments(gap_margin=radius)]
     return np.array(segs, dtype=float).reshape(-1, 4)

@@ -393,11 +393,13 @@ class HouseLayout:
             return ((x, y - h), (x, y + h))
         return ((x - h, y), (x + h, y))
 
-    def wall_segments(self) -> tuple[Segment, ...]:
+    def wall_segments(self, gap_margin: float = 0.0) -> tuple[Segment, ...]:
         """The wall centre lines with the door gaps cut out, each wall once, sorted.
 
         A wall two rooms share appears once. Segments are ``((x0, y0), (x1, y1))`` with
-        the smaller coordinate first.
+        the smaller coordinate first. ``gap_margin`` widens each gap at both ends (the
+        world cuts a wall's radius more, so that rounded wall ends leave the door's
+        full width clear).
         """
         lines: dict[tuple[str, float], list[tuple[float, float]]] = {}
         for r in self.rooms:
@@ -409,10 +411,11 @@ class HouseLayout:
         gaps: dict[tuple[str, float], list[tuple[float, float]]] = {}
         for d in self.doors:
             (p, q) = self.door_segment(d.id)
+            m = gap_margin
             if p[0] == q[0]:
-                gaps.setdefault(("x", p[0]), []).append((p[1], q[1]))
+                gaps.setdefault(("x", p[0]), []).append((p[1] - m, q[1] + m))
             else:
-                gaps.setdefault(("y", p[1]), []).append((p[0], q[0]))
+                gaps.setdefault(("y", p[1]), []).append((p[0] - m, q[0] + m))
         out: list[Segment] = []
         for key in sorted(lines):
             axis, c = key
