@@ -49,3 +49,12 @@ def test_policy_agents_are_reproducible_and_evaluate_reports_spl():
             assert row["spl"] == pytest.approx(expected)
     rand = run_episodes(HouseEnv(layout="paper", max_behaviors=8), PolicyAgent(RandomPolicy()), 2)
     assert all(r.behaviors <= 8 for r in rand)
+
+
+def test_oracle_path_length_is_the_oracles_driven_path():
+    from wrra.baselines.agents import oracle_path_length
+
+    layout = load_preset("corridor")
+    (record,) = run_episodes(HouseEnv(layout=layout), OracleAgent(), 1, seed=11)
+    assert oracle_path_length(layout) == pytest.approx(record.path_length)
+    assert oracle_path_length(layout) >= 0.9 * oracle_route(layout).length

@@ -7,6 +7,7 @@ benchmark treats every method alike.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Sequence
 from dataclasses import replace
 from typing import Any
@@ -17,7 +18,7 @@ from wrra.relational.logic import Atom, Situation
 from wrra.relational.records import EpisodeRecord
 from wrra.relational.vocabulary import EXPLORATION, FIND_DOOR
 
-__all__ = ["OracleAgent", "PolicyAgent", "evaluate_agent", "run_episodes"]
+__all__ = ["OracleAgent", "PolicyAgent", "evaluate_agent", "oracle_path_length", "run_episodes"]
 
 Chooser = Callable[[Any, Situation, tuple[Atom, ...]], Atom]
 
@@ -110,13 +111,14 @@ def run_episodes(
 
 def evaluate_agent(env: Any, agent: Chooser, episodes: int, seed: int = 0) -> list[dict[str, Any]]:
     """Run ``agent`` for ``episodes`` episodes (reset seeds ``seed + i``) and return one
-    dict per episode: layout, success, behaviors, path length, oracle length and SPL."""
+    dict per episode: layout, success, behaviors, path length, the oracle's path length
+    (:func:`oracle_path_length`) and SPL."""
     from wrra.bench.metrics import spl
 
     rows = []
     for record in run_episodes(env, agent, episodes, seed=seed):
         base = env.unwrapped
-        oracle_length = float(base.oracle_length)
+        oracle_length = oracle_path_length(base.layout, base.max_behaviors)
         rows.append(
             {
                 "layout": base.layout.name,
@@ -128,3 +130,22 @@ def evaluate_agent(env: Any, agent: Chooser, episodes: int, seed: int = 0) -> li
             }
         )
     return rows
+
+
+@functools.lru_cache(maxsize=256)
+def oracle_path_length(layout: Any, max_behaviors: int = 60) -> float:
+    """ℓ of SPL for ``layout``: the metres the oracle drives to the target room with
+    this env's behaviors (noise-free world, so one episode decides it).
+
+    This is the oracle's own path, not the straight-line route
+    (:func:`wrra.envs.oracle.oracle_route`), which no behavior sequence can drive: a new
+    room must be looked around before its doors can be used, and the target room before
+    it is recognised. The oracle's SPL is therefore 1.
+    """
+    from wrra.envs.house_env import HouseEnv
+
+    env = HouseEnv(layout=layout, max_behaviors=max_behaviors)
+    (record,) = run_episodes(env, OracleAgent(), 1)
+    if not record.success:
+        raise RuntimeError(f"the oracle did not reach the target room of {layout.name!r}")
+    return record.path_length

@@ -56,7 +56,7 @@ class SB3Episode:
     behaviors: int
     ticks: int
     path_length: float
-    oracle_length: float
+    route_length: float
     behavior_steps: int
     """Behavior steps of the whole run up to and including this episode."""
     extra: dict[str, Any] = field(default_factory=dict)
@@ -124,7 +124,7 @@ def _episode_callback(on_episode: Callable[[SB3Episode], None]):
                         behaviors=int(info.get("behaviors", 0)),
                         ticks=int(info.get("total_ticks", 0)),
                         path_length=float(info.get("total_path_length", 0.0)),
-                        oracle_length=float(info.get("oracle_length", 0.0)),
+                        route_length=float(info.get("route_length", 0.0)),
                         behavior_steps=int(self.num_timesteps),
                     )
                 )

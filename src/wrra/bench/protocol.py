@@ -240,11 +240,11 @@ def _source_rows(task: RunTask) -> list[EpisodeRow]:
 
 
 def _target_rows(task: RunTask) -> list[EpisodeRow]:
-    from wrra.envs.oracle import oracle_route
+    from wrra.baselines.agents import oracle_path_length
 
     p = task.protocol
     env, layout = _target_env(task)
-    oracle_length = oracle_route(layout).length
+    oracle_length = oracle_path_length(layout, p.max_behaviors)
     seeds = _reset_seeds(task, p.target_episodes)
     t0 = time.perf_counter()
     method = task.method

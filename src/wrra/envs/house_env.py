@@ -171,7 +171,7 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
         self.perception = None
         self._situation = Situation()
         self._n_behaviors = 0
-        self._oracle_length = 0.0
+        self._route_length = 0.0
         self._window = None
 
     # ------------------------------------------------------------------ helpers
@@ -217,9 +217,11 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
         return self.perception.semantic_map
 
     @property
-    def oracle_length(self) -> float:
-        """ℓ of SPL: the oracle's route length in metres for the current layout."""
-        return self._oracle_length
+    def route_length(self) -> float:
+        """Metres of the shortest straight-line door route to the target room (a lower
+        bound on any path; SPL uses the oracle's driven path, see
+        :func:`wrra.baselines.agents.oracle_path_length`)."""
+        return self._route_length
 
     def valid_behaviors(self) -> tuple[Atom, ...]:
         """The behaviors applicable now, sorted by their text."""
@@ -251,7 +253,7 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
             "behaviors": self._n_behaviors,
             "total_ticks": self.world.total_ticks,
             "total_path_length": self.world.path_length,
-            "oracle_length": self._oracle_length,
+            "route_length": self._route_length,
             "reward_terms": dict(terms),
         }
 
@@ -277,7 +279,7 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
         self.perception = SituationInference(OmicsKB.load(), target=layout.target)
         self._situation = self.perception.reset(self.world.sense())
         self._n_behaviors = 0
-        self._oracle_length = float(oracle_route(layout).length)
+        self._route_length = float(oracle_route(layout).length)
         info = self._info(None, False, {})
         if self.render_mode == "human":
             self.render()
