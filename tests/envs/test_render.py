@@ -73,3 +73,31 @@ def test_human_mode_without_pygame_names_the_render_extra(monkeypatch):
 def test_unknown_mode_is_an_error():
     with pytest.raises(ValueError, match="mode must be"):
         World(small()).render(mode="ascii")
+
+
+def test_semantic_map_panel_lists_places_objects_and_connections():
+    from wrra.envs.render import map_lines
+    from wrra.perception.semantic_map import (
+        Connection,
+        DoorNode,
+        ObjectNode,
+        PlaceNode,
+        SemanticMap,
+    )
+
+    m = SemanticMap(
+        places=(
+            PlaceNode("p1", "LivingRoom", (("Kitchen", 0.25), ("LivingRoom", 0.75)),
+                      ("sofa1",), ("d1",), True, False),
+            PlaceNode("p2", None, (), (), (), True, False),
+        ),
+        doors=(DoorNode("d1", True, ("p1", "p2")),),
+        objects=(ObjectNode("sofa1", "Sofa", ("p1",)),),
+        connections=(Connection("p1", "p2", "d1"),),
+        current_place="p2",
+    )  # fmt: skip
+    assert map_lines(m) == [
+        " p1: LivingRoom (P = 0.75)  [Sofa]",
+        "*p2: unknown",
+        "  p1 -d1- p2 (visited)",
+    ]

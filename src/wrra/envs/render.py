@@ -164,15 +164,57 @@ def render_world(
     return image
 
 
+def map_lines(semantic_map: Any) -> list[str]:
+    """The semantic map as text lines: places with their belief, doors, connections."""
+    lines = []
+    objects = {o.id: o.object_class for o in semantic_map.objects}
+    for p in semantic_map.places:
+        here = "*" if p.id == semantic_map.current_place else " "
+        if p.room is None:
+            belief = "unknown" if p.visited else "seen through a door"
+        else:
+            prob = dict(p.posterior).get(p.room, 0.0)
+            belief = f"{p.room} (P = {prob:.2f})"
+        seen = ", ".join(objects.get(o, o) for o in p.objects)
+        lines.append(f"{here}{p.id}: {belief}" + (f"  [{seen}]" if seen else ""))
+    for c in semantic_map.connections:
+        door = next((d for d in semantic_map.doors if d.id == c.door), None)
+        flag = "visited" if door is not None and door.visited else "not visited"
+        lines.append(f"  {c.a} -{c.door}- {c.b} ({flag})")
+    return lines
+
+
 def render_episode(world: World, perception: Any = None, width: int = 640) -> np.ndarray:
-    """A frame for an environment: :func:`render_world` titled with the situation."""
+    """A frame for an environment: :func:`render_world` titled with the situation and,
+    when ``perception`` is given, a panel with its semantic map below."""
     title = None
     situation = getattr(perception, "situation", None)
     if situation is not None:
         title = str(situation)
         if len(title) > 110:
             title = title[:107] + "..."
-    return render_world(world, width=width, title=title)
+    house = render_world(world, width=width, title=title)
+    semantic_map = getattr(perception, "semantic_map", None)
+    if semantic_map is None:
+        return house
+    return np.vstack([house, _text_panel(["semantic map", *map_lines(semantic_map)], width)])
+
+
+def _text_panel(lines: list[str], width: int) -> np.ndarray:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    dpi = 100
+    font = max(5.0, width / 110.0)
+    line_px = font * 1.6 * dpi / 72
+    height = max(32, round(line_px * (len(lines) + 1)))
+    fig = Figure(figsize=(width / dpi, height / dpi), dpi=dpi)
+    canvas = FigureCanvasAgg(fig)
+    for i, line in enumerate(lines):
+        y = 1.0 - (i + 0.8) * line_px / height
+        fig.text(0.02, y, line, fontsize=font, family="monospace", va="center")
+    canvas.draw()
+    return np.asarray(canvas.buffer_rgba())[..., :3].copy()
 
 
 def save_png(image: np.ndarray, path: str | os.PathLike[str]) -> Path:
