@@ -78,16 +78,23 @@ def _oracle_behaviors(runs) -> dict[str, float]:
 
 def _criterion(runs, oracle, method, success, slack, window) -> dict[str, Any]:
     per_seed: dict[int, list[float]] = defaultdict(list)
-    reached = total = 0
+    all_steps = []
     for (m, seed, house), rs in runs.items():
         if m != method or house not in oracle:
             continue
         _, steps = steps_to_criterion(rs, oracle[house], success, slack, window)
         per_seed[seed].append(steps)
-        total += 1
-        reached += math.isfinite(steps)
+        all_steps.append(steps)
     seeds = [float(np.mean(v)) for _, v in sorted(per_seed.items())]
-    return {"estimate": mean_ci(seeds) if seeds else None, "reached": reached, "runs": total}
+    reached = sum(math.isfinite(x) for x in all_steps)
+    # The median over runs stays finite while at least half of them got there.
+    median = float(np.median(all_steps)) if all_steps else math.nan
+    return {
+        "estimate": mean_ci(seeds) if seeds else None,
+        "median": median,
+        "reached": reached,
+        "runs": len(all_steps),
+    }
 
 
 def _first_success(runs, method) -> dict[str, Any]:
@@ -135,6 +142,7 @@ def run_learning_benchmark(
     backend: str = "loky",
     progress: bool = True,
     out_dir: str | Path | None = None,
+    sarsa: tuple[tuple[str, Any], ...] = (),
 ) -> LearningReport:
     """Run the three parts and report their figures (see the module docstring)."""
     import tempfile
@@ -148,6 +156,7 @@ def run_learning_benchmark(
         target_episodes=paper_episodes,
         seeds=seeds,
         window=window,
+        sarsa=sarsa,
     )
     transfer = TransferProtocol(
         methods=methods,
@@ -157,6 +166,7 @@ def run_learning_benchmark(
         target_episodes=target_episodes,
         seeds=seeds,
         window=window,
+        sarsa=sarsa,
     )
     with tempfile.TemporaryDirectory() as tmp:
         policy_dir = Path(out_dir) / "policies" if out_dir else Path(tmp)
@@ -199,23 +209,27 @@ def run_learning_benchmark(
     figures["jumpstart"] = js
     lines.append(f"- first-episode success, transferred policy: {js['rate']:.3f} over {js['runs']}")
     crit = {}
+    lines.append(
+        "- behavior steps until 95% success (window 10) with behaviors within 20% of the "
+        "oracle's; median over runs (∞: never within the episodes), mean over seeds:"
+    )
     for m in ("two-level-transfer", "two-level-scratch", "ground-sarsa"):
         crit[m] = _criterion(truns, toracle, m, 0.95, 0.20, window)
         est = crit[m]["estimate"]
         shown = "n/a" if est is None else est.format(1)
         lines.append(
-            f"- {m}: behavior steps to 95% success with behaviors within 20% of the "
-            f"oracle: {shown} ({crit[m]['reached']}/{crit[m]['runs']} runs reached it)"
+            f"  - {m}: median {crit[m]['median']:.0f}, mean {shown} "
+            f"({crit[m]['reached']}/{crit[m]['runs']} runs reached it)"
         )
     figures["criterion"] = {
-        m: (c["estimate"].mean if c["estimate"] else None, c["reached"], c["runs"])
+        m: {"median": c["median"], "reached": c["reached"], "runs": c["runs"]}
         for m, c in crit.items()
     }
-    t = crit["two-level-transfer"]["estimate"]
+    t = crit["two-level-transfer"]["median"]
     for m in ("two-level-scratch", "ground-sarsa"):
-        other = crit[m]["estimate"]
-        if t is not None and other is not None and t.mean > 0:
-            lines.append(f"- {m} / transferred: {other.mean / t.mean:.1f}x")
+        other = crit[m]["median"]
+        if math.isfinite(t) and t > 0:
+            lines.append(f"- {m} / transferred (medians): {other / t:.1f}x")
     # 3. learner cost
     cost = learner_cost(episodes=min(30, paper_episodes))
     figures["cost"] = cost

@@ -68,9 +68,9 @@ class TransferProtocol:
     """Target houses: the first ``target_houses`` of the target family."""
     target_episodes: int = 30
     """Episodes of every tabular or fixed method per (seed, target house)."""
-    sb3_steps: int = 3000
+    sb3_steps: int = 2000
     """Behavior steps each SB3 agent learns for per (seed, target house)."""
-    seeds: int = 5
+    seeds: int = 3
     """Seeds 0 .. seeds-1; every interval is over seeds."""
     max_behaviors: int = 60
     """Behaviors before an episode is truncated."""
