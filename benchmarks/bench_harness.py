@@ -59,9 +59,22 @@ def make_rows(n: int) -> list[EpisodeRow]:
                 total += b
                 ok = bool(rng.random() < min(1.0, 0.1 + e / episodes))
                 rows.append(
-                    EpisodeRow(f"m{m}", s, "eval-0", e, ok, b, 40 * b, 1.5 * b, 9.0,
-                               9.0 / max(1.5 * b, 9.0) if ok else 0.0, float(ok), total,
-                               "target", 0.01)
+                    EpisodeRow(
+                        f"m{m}",
+                        s,
+                        "eval-0",
+                        e,
+                        ok,
+                        b,
+                        40 * b,
+                        1.5 * b,
+                        9.0,
+                        9.0 / max(1.5 * b, 9.0) if ok else 0.0,
+                        float(ok),
+                        total,
+                        "target",
+                        0.01,
+                    )
                 )
     return rows
 
@@ -110,12 +123,27 @@ def main() -> None:
     tasks = [Busy(i, args.task_seconds) for i in range(args.tasks)]
     direct = timed(lambda: [busy(t) for t in tasks])
     runs = [("plain loop (reference)", direct)]
-    runs.append(("run_tasks serial", timed(lambda: run_tasks(busy, tasks, backend="serial", progress=False))))
-    runs.append((f"run_tasks loky, {args.jobs} jobs",
-                 timed(lambda: run_tasks(busy, tasks, jobs=args.jobs, backend="loky", progress=False))))
+    runs.append(
+        (
+            "run_tasks serial",
+            timed(lambda: run_tasks(busy, tasks, backend="serial", progress=False)),
+        )
+    )
+    runs.append(
+        (
+            f"run_tasks loky, {args.jobs} jobs",
+            timed(lambda: run_tasks(busy, tasks, jobs=args.jobs, backend="loky", progress=False)),
+        )
+    )
     if not args.no_ray:
-        runs.append((f"run_tasks ray (local, {args.jobs} cpus, incl. start-up)",
-                     timed(lambda: run_tasks(busy, tasks, jobs=args.jobs, backend="ray", progress=False))))
+        runs.append(
+            (
+                f"run_tasks ray (local, {args.jobs} cpus, incl. start-up)",
+                timed(
+                    lambda: run_tasks(busy, tasks, jobs=args.jobs, backend="ray", progress=False)
+                ),
+            )
+        )
     print(f"\nrunner, {args.tasks} tasks of {args.task_seconds} s (ratio = time / reference)")
     print(f"{'backend':<44} {'seconds':>8} {'ratio':>7}")
     for name, t in runs:
