@@ -58,3 +58,14 @@ def test_oracle_path_length_is_the_oracles_driven_path():
     (record,) = run_episodes(HouseEnv(layout=layout), OracleAgent(), 1, seed=11)
     assert oracle_path_length(layout) == pytest.approx(record.path_length)
     assert oracle_path_length(layout) >= 0.9 * oracle_route(layout).length
+
+
+def test_evaluate_agent_names_each_episodes_house():
+    env = HouseEnv(family="eval", houses=50)
+    rows = evaluate_agent(env, PolicyAgent(PaperPolicy(), seed=0), 4, seed=0)
+    names = [r["layout"] for r in rows]
+    expected = []
+    for i in range(4):
+        env.reset(seed=i)
+        expected.append(env.layout.name)
+    assert names == expected and len(set(names)) > 1

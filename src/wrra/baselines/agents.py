@@ -116,7 +116,9 @@ def evaluate_agent(env: Any, agent: Chooser, episodes: int, seed: int = 0) -> li
     from wrra.bench.metrics import spl
 
     rows = []
-    for record in run_episodes(env, agent, episodes, seed=seed):
+    for i in range(episodes):
+        # One at a time: with a house family every reset may bring another layout.
+        (record,) = run_episodes(env, agent, 1, reset_seeds=[seed + i])
         base = env.unwrapped
         oracle_length = oracle_path_length(base.layout, base.max_behaviors)
         rows.append(
