@@ -69,3 +69,13 @@ def test_evaluate_agent_names_each_episodes_house():
         env.reset(seed=i)
         expected.append(env.layout.name)
     assert names == expected and len(set(names)) > 1
+
+
+@pytest.mark.parametrize("family", ["train", "eval"])
+def test_oracle_solves_generated_houses(family):
+    from wrra.envs.generator import generate_layout
+
+    for house in range(10):
+        layout = generate_layout(house, family=family)
+        (record,) = run_episodes(HouseEnv(layout=layout), OracleAgent(), 1)
+        assert record.success, f"{layout.name}: {[str(a) for a in record.actions]}"

@@ -126,6 +126,7 @@ class _Run:
             percept=percept,
             crossed_door=crossed,
             objects_seen_before_crossing=before,
+            doors_seen=tuple(sorted(world._known_doors)),
             message=message,
         )
 
@@ -458,26 +459,74 @@ def _safely(run: _Run, body: Callable[[], BehaviorResult]) -> BehaviorResult:
 
 
 def find_door(world: World, ignore: frozenset[str]) -> BehaviorResult:
-    """findDoor(): see :mod:`wrra.envs.actuation`."""
-    run = _Run(world, world.config.find_door_max_ticks)
+    """findDoor(): see :mod:`wrra.envs.actuation`.
 
-    def sees() -> bool:
+    It first looks for a door this room has not shown yet (turning, then from the look
+    points of :func:`look_points`), so that repeated calls find every door of a large
+    room, not only those in view from where the robot stands. If there is none, it
+    settles for a known door that was not in view (``ignore``) and reports FAILED: the
+    search for a new door was in vain (perception counts that as a survey of the
+    room's doors), but the robot ends facing a door it can use.
+    """
+    run = _Run(world, world.config.find_door_max_ticks)
+    known = frozenset(world._known_doors) | ignore
+
+    def sees_new() -> bool:
+        return any(d.door_id not in known for d in world._doors)
+
+    def sees_other() -> bool:
         return any(d.door_id not in ignore for d in world._doors)
 
     def body() -> BehaviorResult:
-        if sees():
+        if sees_other():
             return run.finish(Outcome.SUCCEEDED, "door in view")
-        found = execute(run, Turn(_TWO_PI), sees)
-        if not found:
-            centre = free_centre(world, world._room)
-            x, y = world._body.position
-            if math.hypot(centre[0] - x, centre[1] - y) > 2 * world.config.goal_tolerance_m:
-                found = execute(run, Drive(plan_route(world, centre)), sees)
-            if not found:
-                found = execute(run, Turn(_TWO_PI), sees)
+        # A room already searched from its look points is not searched again: every
+        # door visible from them is known, and the robot would only drive about.
+        found = False if world._doors_surveyed else execute(run, Turn(_TWO_PI), sees_new)
+        if not found and not world._doors_surveyed:
+            for point in look_points(world, world._room):
+                x, y = world._body.position
+                if math.hypot(point[0] - x, point[1] - y) > 2 * world.config.goal_tolerance_m:
+                    found = execute(run, Drive(plan_route(world, point)), sees_new)
+                    if not found:
+                        found = execute(run, Turn(_TWO_PI), sees_new)
+                if found:
+                    break
+        if found:
+            _brake(run)
+            return run.finish(Outcome.SUCCEEDED, "new door in view")
+        world._doors_surveyed = True
+        # No new door: face the next known door counter-clockwise, so that repeated
+        # calls cycle through all of them in order (a turn that stopped at the first
+        # door out of ``ignore`` could alternate between two and never show a third).
+        x, y = world._body.position
+        heading = world._body.angle
+        turns = []
+        for did, (dx, dy) in sorted(world._known_doors.items()):
+            if did not in ignore:
+                bearing = math.atan2(dy - y, dx - x)
+                turns.append(((bearing - heading) % _TWO_PI, bearing, did))
+        if turns:
+            _, bearing, did = min(turns)
+            _turn_to(run, bearing)
+            if not any(d.door_id == did for d in world._doors):
+                # Out of the door camera's range from here: look from the look point
+                # nearest to the door instead.
+                dx, dy = world._known_doors[did]
+                point = min(
+                    look_points(world, world._room),
+                    key=lambda p: math.hypot(p[0] - dx, p[1] - dy),
+                )
+                x, y = world._body.position
+                if math.hypot(point[0] - x, point[1] - y) > 2 * world.config.goal_tolerance_m:
+                    execute(run, Drive(plan_route(world, point)))
+                    x, y = world._body.position
+                    _turn_to(run, math.atan2(dy - y, dx - x))
+        if not sees_other():
+            execute(run, Turn(_TWO_PI), sees_other)
         _brake(run)
-        if found or sees():
-            return run.finish(Outcome.SUCCEEDED, "door in view")
+        if sees_other():
+            return run.finish(Outcome.FAILED, "no new door; a known door in view")
         return run.finish(Outcome.FAILED, "no door found")
 
     return _safely(run, body)
@@ -497,6 +546,7 @@ def explore(world: World) -> BehaviorResult:
                     execute(run, Drive(plan_route(world, point)))
                     execute(run, Turn(_TWO_PI))
         _brake(run)
+        world._doors_surveyed = True  # the same look points findDoor() would use
         result = run.finish(Outcome.SUCCEEDED, "")
         if result.objects_seen:
             return result

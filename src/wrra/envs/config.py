@@ -154,13 +154,13 @@ class WorldConfig:
     """The LLC slows down linearly from this free distance (metres) ahead."""
     stuck_s: float = 2.0
     """A drive fails after this many seconds without 2 cm of progress."""
-    find_door_max_ticks: int = 800
+    find_door_max_ticks: int = 1200
     """Tick limit of findDoor()."""
     go_to_door_max_ticks: int = 800
     """Tick limit of goToDoor(d)."""
     pass_door_max_ticks: int = 300
     """Tick limit of goToNextPlace(p) (passing a door)."""
-    explore_max_ticks: int = 800
+    explore_max_ticks: int = 1200
     """Tick limit of exploration()."""
 
     def __post_init__(self) -> None:

@@ -139,6 +139,8 @@ class World:
         self._set_room(self._geo.room_at(x, y, layout.start.room) or layout.start.room)
         self._false_ids = [0]
         self._known_doors: dict[str, tuple[float, float]] = {}
+        # Set once this room has been searched for doors from its look points.
+        self._doors_surveyed = False
         self._objects: tuple[ObjectDetection, ...] = ()
         self._doors: tuple[DoorDetection, ...] = ()
         self._laser = np.full(config.laser_beams, config.laser_range_m)
@@ -407,6 +409,7 @@ class World:
         old = self._room
         self._set_room(new)
         self._known_doors = {}
+        self._doors_surveyed = False
         joins = [did for did in self._geo.room_doors[old] if self._geo.doors[did].other(old) == new]
         door = min(
             joins,

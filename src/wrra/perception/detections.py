@@ -90,9 +90,9 @@ class BehaviorResult:
     door crossing within this behavior, or since its start when no door was crossed;
     ``objects_seen_before_crossing`` the ones seen before that crossing.
     ``crossed_door`` is the door whose gap the robot passed through, if any.
-    ``doors_seen`` lists the doors the door camera saw during the behavior since that
-    crossing (or since its start), sorted. ``percept`` is the sensor reading when the
-    behavior ended.
+    ``doors_seen`` lists the doors the door camera has seen in the room the robot is in
+    since it entered that room (during this behavior or before), sorted. ``percept``
+    is the sensor reading when the behavior ended.
     """
 
     outcome: Outcome
