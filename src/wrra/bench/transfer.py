@@ -38,7 +38,7 @@ class TransferReport:
         return next((s for s in self.summaries if s.method == method), None)
 
 
-def _goal_lines(report_summaries: list[MethodSummary]) -> list[str]:
+def _goal_lines(report_summaries: list[MethodSummary], sb3_steps: int) -> list[str]:
     by = {s.method: s for s in report_summaries}
     lines = ["", "## Goals", ""]
     transfer = by.get(TRANSFER_METHOD)
@@ -47,10 +47,14 @@ def _goal_lines(report_summaries: list[MethodSummary]) -> list[str]:
         best = min(sb3, key=lambda s: s.steps_to_threshold.mean)
         t_steps = transfer.steps_to_threshold.mean
         b_steps = best.steps_to_threshold.mean
-        if math.isinf(b_steps):
-            # Never reached: its whole budget is a lower bound on its steps.
-            budget = max(s.behaviors.mean * s.episodes / max(1, len(s.seeds)) for s in sb3)
-            ratio = f">= {budget / t_steps:.1f} (no SB3 agent reached the threshold)"
+        if math.isinf(t_steps):
+            ratio = "n/a (the transferred policy did not reach the threshold)"
+        elif math.isinf(b_steps):
+            # Never reached: each run's whole budget is a lower bound on its steps.
+            ratio = (
+                f"> {sb3_steps / t_steps:.1f} (no SB3 agent reached the threshold within "
+                f"its {sb3_steps} steps per house)"
+            )
         else:
             ratio = f"{b_steps / t_steps:.1f}"
         lines.append(
@@ -114,7 +118,7 @@ def run_transfer_benchmark(
     harness = time.perf_counter() - t_write
     # Dispatch overhead and idle workers: the wall clock the runs did not fill.
     idle = max(0.0, (elapsed - harness) * min(max(1, jobs), max(1, len(results))) - agent_seconds)
-    lines = _goal_lines(summaries)
+    lines = _goal_lines(summaries, protocol.sb3_steps)
     lines += [
         "",
         "## Cost",
