@@ -101,6 +101,9 @@ class Atom:
     def __str__(self) -> str:
         return f"{self.predicate}({', '.join(self.args)})"
 
+    def __repr__(self) -> str:
+        return f"Atom.parse({str(self)!r})"
+
     @classmethod
     def parse(cls, text: str) -> Atom:
         """Read one atom, e.g. ``goToDoor(d1)``; ``findDoor`` without parentheses is
