@@ -43,7 +43,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _transfer(args: argparse.Namespace) -> int:
     from wrra.bench.protocol import METHODS, TransferProtocol
-    from wrra.bench.transfer import run_transfer_benchmark
     from wrra.errors import ConfigError
 
     overrides = {
@@ -65,13 +64,22 @@ def _transfer(args: argparse.Namespace) -> int:
         )
     except ConfigError as exc:
         raise CommandError(str(exc)) from exc
+    return run_and_report(protocol, args)
+
+
+def run_and_report(protocol, args: argparse.Namespace) -> int:
+    """Run a transfer protocol as the arguments say; print the summary and failures.
+
+    Exit code 1 when a run failed (the others are written all the same)."""
+    from wrra.bench.transfer import run_transfer_benchmark
+
     report = run_transfer_benchmark(
         protocol,
         args.out,
         jobs=args.jobs,
         backend=args.backend,
         progress=not args.no_progress,
-        address=args.address,
+        address=getattr(args, "address", None),
     )
     print((report.out_dir / "summary.md").read_text(encoding="utf-8"))
     for failed in report.failed:

@@ -24,7 +24,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from wrra.bench.protocol import TransferProtocol
-    from wrra.bench.transfer import run_transfer_benchmark
+    from wrra.commands.bench import run_and_report
     from wrra.errors import ConfigError
 
     if args.source_family == args.target_family:
@@ -42,8 +42,4 @@ def run(args: argparse.Namespace) -> int:
         )
     except ConfigError as exc:
         raise CommandError(str(exc)) from exc
-    report = run_transfer_benchmark(
-        protocol, args.out, jobs=args.jobs, backend=args.backend, progress=not args.no_progress
-    )
-    print((report.out_dir / "summary.md").read_text(encoding="utf-8"))
-    return 1 if report.failed else 0
+    return run_and_report(protocol, args)
