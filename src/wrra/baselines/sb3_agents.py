@@ -9,7 +9,7 @@ learners', step for step. torch and SB3 are imported here only.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import gymnasium
@@ -59,7 +59,6 @@ class SB3Episode:
     route_length: float
     behavior_steps: int
     """Behavior steps of the whole run up to and including this episode."""
-    extra: dict[str, Any] = field(default_factory=dict)
 
 
 def _require_sb3() -> None:
