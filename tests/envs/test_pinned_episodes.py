@@ -5,8 +5,8 @@ from __future__ import annotations
 import json
 
 import pytest
-
 from pinned_episodes import PINS, SEEDS, record
+
 from wrra.envs.registration import ENV_IDS
 
 _PINNED = json.loads(PINS.read_text())
