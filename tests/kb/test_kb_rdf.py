@@ -94,14 +94,14 @@ def test_folder_instead_of_file(tmp_path):
 def test_malformed_xml(tmp_path):
     path = tmp_path / "broken.rdf"
     path.write_text(knowrob_xml(TINY_FACTS)[:-20], encoding="utf-8")
-    with pytest.raises(KnowledgeBaseError, match=r"broken\.rdf: malformed RDF \(xml\)"):
+    with pytest.raises(KnowledgeBaseError, match=r"broken\.rdf: malformed RDF \(RDF/XML\)"):
         OmicsKB.from_rdf(path)
 
 
 def test_malformed_turtle(tmp_path):
     path = tmp_path / "broken.ttl"
     path.write_text("@prefix k: <http://x#> .\nk:a k:b", encoding="utf-8")
-    with pytest.raises(KnowledgeBaseError, match=r"broken\.ttl: malformed RDF \(turtle\)"):
+    with pytest.raises(KnowledgeBaseError, match=r"broken\.ttl: malformed RDF \(Turtle\)"):
         OmicsKB.from_rdf(path)
 
 

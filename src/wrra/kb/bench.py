@@ -15,6 +15,9 @@ from collections.abc import Callable
 
 import numpy as np
 
+from wrra.kb.omics import OmicsKB, shipped_files
+from wrra.markdown import markdown_table
+
 __all__ = ["OBJECT_SETS", "format_table", "run_kb_benchmark"]
 
 #: Observed objects per case: the paper's case study, then the paper's house.
@@ -73,9 +76,6 @@ def run_kb_benchmark(repeats: int = 200) -> list[dict]:
         microseconds for each engine, the ratios and the largest absolute
         difference between the numpy and pgmpy posteriors.
     """
-    from wrra.kb import OmicsKB
-    from wrra.kb.omics import shipped_files
-
     if repeats < 1:
         raise ValueError(f"repeats must be at least 1, got {repeats}")
     rows: list[dict] = []
@@ -120,20 +120,33 @@ def run_kb_benchmark(repeats: int = 200) -> list[dict]:
 
 
 def format_table(rows: list[dict]) -> str:
-    """A small markdown table of :func:`run_kb_benchmark` rows."""
-    lines = ["| load | seconds |", "|---|---|"]
-    lines += [f"| {r['what']} | {r['seconds']:.6f} |" for r in rows if r["case"] == "load"]
-    lines += [
-        "",
-        "| objects | numpy µs | naive numpy µs | pgmpy µs | pgmpy/numpy | pgmpy/naive "
-        "| max abs diff |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for r in rows:
-        if r["case"] == "posterior":
-            lines.append(
-                f"| {r['objects']} | {r['numpy_us']:.2f} | {r['naive_numpy_us']:.2f} "
-                f"| {r['pgmpy_us']:.1f} | {r['pgmpy_over_numpy']:.0f}x "
-                f"| {r['pgmpy_over_naive']:.0f}x | {r['max_abs_diff']:.1e} |"
-            )
-    return "\n".join(lines)
+    """Two markdown tables of :func:`run_kb_benchmark` rows: load times, then latencies."""
+    load = markdown_table(
+        ["load", "seconds"],
+        [[r["what"], f"{r['seconds']:.6f}"] for r in rows if r["case"] == "load"],
+    )
+    posterior = markdown_table(
+        [
+            "objects",
+            "numpy µs",
+            "naive numpy µs",
+            "pgmpy µs",
+            "pgmpy/numpy",
+            "pgmpy/naive",
+            "max abs diff",
+        ],
+        [
+            [
+                r["objects"],
+                f"{r['numpy_us']:.2f}",
+                f"{r['naive_numpy_us']:.2f}",
+                f"{r['pgmpy_us']:.1f}",
+                f"{r['pgmpy_over_numpy']:.0f}x",
+                f"{r['pgmpy_over_naive']:.0f}x",
+                f"{r['max_abs_diff']:.1e}",
+            ]
+            for r in rows
+            if r["case"] == "posterior"
+        ],
+    )
+    return f"{load}\n\n{posterior}"

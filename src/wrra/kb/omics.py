@@ -42,7 +42,7 @@ from wrra.kb.names import KNOWROB_OLD, constant_name, local_name
 from wrra.kb.rdf import read_files
 from wrra.kb.results import Resolution, RoomDistribution
 
-__all__ = ["OmicsKB", "shipped_files"]
+__all__ = ["MAX_ENTRIES", "OmicsKB", "shipped_files"]
 
 _POSTERIOR_PRIORS = ("uniform", "empirical")
 _BAYES_PRIORS = ("knowrob", "uniform", "empirical")
@@ -50,6 +50,9 @@ _ENGINES = ("numpy", "pgmpy")
 #: Below this the product of per-object rows is recomputed in log space (underflow).
 _TINY = 1e-250
 _SHIPPED_SUFFIXES = (".rdf", ".owl", ".ttl")
+#: Most entries a knowledge base may hold: counts and totals stay exact in float64 (and
+#: in the int64 count table), so no probability is ever computed from a wrapped sum.
+MAX_ENTRIES = 2**53
 
 
 def _check_lam(lam: object) -> float:
@@ -126,6 +129,13 @@ class OmicsKB:
         if not cleaned:
             where = ", ".join(sources) or "the counts"
             raise KnowledgeBaseError(f"{where}: no OmicsLocations entries")
+        total = sum(n for row in cleaned.values() for n in row.values())  # Python ints
+        if total > MAX_ENTRIES:
+            biggest = max(cleaned, key=lambda r: sum(cleaned[r].values()))
+            raise ValueError(
+                f"counts total {total} entries ({biggest}: {sum(cleaned[biggest].values())}), "
+                f"more than the {MAX_ENTRIES} (2**53) a knowledge base can hold exactly"
+            )
         self._sources = tuple(sources)
         self._listing = tuple(cleaned)
         self._rooms = tuple(sorted(cleaned))
@@ -270,6 +280,11 @@ class OmicsKB:
         """A knowledge base from ``{room: {object: count}}`` (zero counts are no facts).
 
         ``subclass_of`` holds ``(subclass, superclass)`` pairs for backoff.
+
+        Raises:
+            ValueError: a count is not a non-negative int, or the counts total more
+                than :data:`MAX_ENTRIES` entries.
+            KnowledgeBaseError: every count is zero.
         """
         return cls(counts, lam=lam, subclass_of=subclass_of)
 

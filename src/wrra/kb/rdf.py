@@ -18,17 +18,20 @@ from __future__ import annotations
 
 import os
 import re
-import tempfile
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from xml.parsers.expat import ExpatError
 from xml.sax.saxutils import quoteattr
 
 from wrra.errors import KnowledgeBaseError
+from wrra.files import atomic_write_text
 from wrra.kb.names import KNOWROB_NAMESPACES, KNOWROB_OLD, local_name
+from wrra.kb.xmlguard import UnsafeXMLError, check_rdf_xml
 
 __all__ = ["Fact", "LoadedFiles", "read_files", "write_facts"]
 
+#: What each accepted suffix is parsed as; any other suffix is read as RDF/XML.
 _FORMATS = {
     ".rdf": "xml",
     ".owl": "xml",
@@ -37,8 +40,10 @@ _FORMATS = {
     ".turtle": "turtle",
     ".nt": "nt",
     ".n3": "n3",
-    ".jsonld": "json-ld",
 }
+#: Formats refused by name: JSON-LD fetches remote and ``file://`` contexts.
+_REFUSED = {".jsonld": "JSON-LD", ".json": "JSON-LD"}
+_FORMAT_NAMES = {"xml": "RDF/XML", "turtle": "Turtle", "nt": "N-Triples", "n3": "N3"}
 _DIGITS = re.compile(r"(\d+)")
 
 
@@ -69,27 +74,42 @@ def _natural_key(text: str) -> tuple[object, ...]:
 
 
 def _format_of(path: Path) -> str:
-    fmt = _FORMATS.get(path.suffix.lower())
-    if fmt is not None:
-        return fmt
-    from rdflib.util import guess_format
-
-    return guess_format(str(path)) or "xml"
+    suffix = path.suffix.lower()
+    if suffix in _REFUSED:
+        raise KnowledgeBaseError(
+            f"{path}: {_REFUSED[suffix]} is not accepted (it can read other files and URLs); "
+            "give RDF/XML (.rdf, .owl, .xml) or Turtle (.ttl)"
+        )
+    return _FORMATS.get(suffix, "xml")
 
 
 def _parse(path: Path):
+    """One file as an ``rdflib.Graph``; nothing outside the file is read."""
     import rdflib
 
     if not path.is_file():
         what = "is a folder, not a file" if path.is_dir() else "does not exist"
         raise KnowledgeBaseError(f"{path}: knowledge-base file {what}")
     fmt = _format_of(path)
+    name = _FORMAT_NAMES[fmt]
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise KnowledgeBaseError(f"{path}: cannot read ({exc.strerror or exc})") from exc
+    if fmt == "xml":
+        try:
+            check_rdf_xml(data)
+        except UnsafeXMLError as exc:
+            raise KnowledgeBaseError(f"{path}: refused RDF/XML: {exc}") from None
+        except ExpatError as exc:
+            raise KnowledgeBaseError(f"{path}: malformed RDF ({name}): {exc}") from None
     graph = rdflib.Graph()
     try:
-        graph.parse(str(path), format=fmt)
+        # From the bytes already checked, with the file's IRI as base for relative IRIs.
+        graph.parse(data=data, format=fmt, publicID=path.resolve().as_uri())
     except Exception as exc:  # rdflib raises parser-specific types (SAX, BadSyntax, ...)
         detail = " ".join(str(exc).split()) or type(exc).__name__
-        raise KnowledgeBaseError(f"{path}: malformed RDF ({fmt}): {detail}") from exc
+        raise KnowledgeBaseError(f"{path}: malformed RDF ({name}): {detail}") from exc
     return graph
 
 
@@ -197,17 +217,7 @@ def write_facts(
                 ]
                 n += 1
     lines.append("</rdf:RDF>")
-    _write_atomically(Path(path), "\n".join(lines) + "\n")
-    return n
-
-
-def _write_atomically(path: Path, text: str) -> None:
+    path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    atomic_write_text(path, "\n".join(lines) + "\n")
+    return n
