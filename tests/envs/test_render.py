@@ -10,7 +10,7 @@ import pytest
 
 from wrra.cli import main
 from wrra.envs.layout import Door, HouseLayout, HouseObject, Rect, Room, Start
-from wrra.envs.render import MissingExtraError, render_world
+from wrra.envs.render import MAX_IMAGE_SIDE, MissingExtraError, render_world
 from wrra.envs.world import World
 
 
@@ -53,7 +53,7 @@ def test_render_command_writes_a_png(tmp_path):
     out = tmp_path / "house.png"
     assert main(["render", "--layout", "paper", "--out", str(out), "--width", "300"]) == 0
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert not list(tmp_path.glob(".render-*"))
+    assert [p.name for p in tmp_path.iterdir()] == ["house.png"]  # no temporary file left
 
 
 def test_render_command_reports_bad_input_in_one_line(tmp_path, capsys):
@@ -101,3 +101,68 @@ def test_semantic_map_panel_lists_places_objects_and_connections():
         "*p2: unknown",
         "  p1 -d1- p2 (visited)",
     ]
+
+
+def tower() -> HouseLayout:
+    # 4 m wide, 200 m tall: at 800 pixels wide the image would be 33,550 pixels high.
+    return HouseLayout(
+        "tower",
+        (Room("a", "LivingRoom", Rect(0, 0, 4, 100)), Room("b", "Kitchen", Rect(0, 100, 4, 200))),
+        (Door("d1", ("a", "b"), (2.0, 100.0), 0.9),),
+        (HouseObject("sofa1", "Sofa", "a", (1.0, 3.3, 0.0), (1.6, 0.7)),),
+        Start("a", (2.0, 2.0, 0.0)),
+        "Kitchen",
+    )
+
+
+@pytest.mark.parametrize("width", [63, MAX_IMAGE_SIDE + 1, 40000, 800.0, True])
+def test_render_world_refuses_widths_out_of_bounds(width):
+    with pytest.raises(ValueError, match=rf"width must be an integer in \[64, {MAX_IMAGE_SIDE}\]"):
+        render_world(World(small()), width=width)
+
+
+def test_render_world_refuses_an_image_taller_than_the_bound():
+    with pytest.raises(ValueError, match=r"taller than wide.*more than 8192"):
+        render_world(World(tower()), width=800)
+    assert render_world(World(tower()), width=64).shape[0] <= MAX_IMAGE_SIDE
+
+
+@pytest.mark.parametrize("width", ["40000", "63", "wide"])
+def test_render_command_bounds_the_width_at_parse_time(tmp_path, capsys, width):
+    out = tmp_path / "x.png"
+    with pytest.raises(SystemExit) as info:
+        main(["render", "--layout", "paper", "--out", str(out), "--width", width])
+    assert info.value.code == 2
+    assert "--width" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_render_command_reports_a_too_tall_house_in_one_line(tmp_path, capsys):
+    layout = tmp_path / "tower.json"
+    tower().save(layout)
+    assert main(["render", "--layout", str(layout), "--out", str(tmp_path / "t.png")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--width 800" in err and "taller than wide" in err
+    assert not (tmp_path / "t.png").exists()
+
+
+def test_render_command_refuses_a_folder_as_out(tmp_path, capsys):
+    assert main(["render", "--layout", "paper", "--out", str(tmp_path)]) == 2
+    assert "is a folder" in capsys.readouterr().err
+
+
+def test_semantic_map_panel_is_bounded_in_height():
+    from wrra.envs.render import MAX_PANEL_LINES, render_episode
+    from wrra.perception.semantic_map import PlaceNode, SemanticMap
+
+    def perception(places: int):
+        nodes = tuple(PlaceNode(f"p{i}", None, (), (), (), True, False) for i in range(places))
+        semantic_map = SemanticMap(
+            places=nodes, doors=(), objects=(), connections=(), current_place="p0"
+        )
+        return type("P", (), {"situation": None, "semantic_map": semantic_map})()
+
+    world = World(small())
+    at_bound = render_episode(world, perception(MAX_PANEL_LINES), width=300)
+    far_over = render_episode(world, perception(50 * MAX_PANEL_LINES), width=300)
+    assert far_over.shape == at_bound.shape

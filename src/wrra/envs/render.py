@@ -9,20 +9,40 @@ frames in a window; pygame is imported only there, and its absence raises
 
 from __future__ import annotations
 
+import io
 import math
 import os
-import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from wrra.errors import WrraError
+from wrra.files import atomic_write_bytes
 
 if TYPE_CHECKING:
     from wrra.envs.world import World
 
-__all__ = ["HumanWindow", "MissingExtraError", "render_episode", "render_world", "save_png"]
+__all__ = [
+    "MAX_IMAGE_SIDE",
+    "MIN_LABEL_PX_PER_M",
+    "HumanWindow",
+    "MissingExtraError",
+    "image_size",
+    "render_episode",
+    "render_world",
+    "save_png",
+]
+
+#: Largest width or height of a drawn image, in pixels (8192² RGBA is 256 MiB).
+MAX_IMAGE_SIDE = 8192
+#: Labels are drawn only at this scale or finer: below it they could not be read, and
+#: thousands of unreadable texts would dominate the drawing time.
+MIN_LABEL_PX_PER_M = 12.0
+#: Lines of the semantic-map panel; the rest are summarised in one line.
+MAX_PANEL_LINES = 40
+_PAD_M = 0.4
+_TITLE_M = 0.5
 
 _ROOM_FILL = "#f4f1ea"
 _WALL = "#333333"
@@ -37,6 +57,29 @@ class MissingExtraError(WrraError, ImportError):
     """An optional dependency is missing; the message names the extra to install."""
 
 
+def image_size(world: World, width: int) -> tuple[int, int]:
+    """The ``(width, height)`` in pixels of :func:`render_world`'s image of ``world``.
+
+    Raises:
+        ValueError: ``width`` is not an integer in [64, :data:`MAX_IMAGE_SIDE`], or the
+            house's aspect ratio makes the height exceed :data:`MAX_IMAGE_SIDE`.
+    """
+    if isinstance(width, bool) or not isinstance(width, int) or not 64 <= width <= MAX_IMAGE_SIDE:
+        raise ValueError(
+            f"render_world: width must be an integer in [64, {MAX_IMAGE_SIDE}], got {width!r}"
+        )
+    b = world.geometry.bounds
+    span_x, span_y = b.width + 2 * _PAD_M, b.height + 2 * _PAD_M
+    height = max(64, round(width * (span_y + _TITLE_M) / span_x))
+    if height > MAX_IMAGE_SIDE:
+        raise ValueError(
+            f"render_world: the house is {span_y / span_x:.1f} times taller than wide, so "
+            f"{width} pixels wide makes it {height} high (more than {MAX_IMAGE_SIDE}); "
+            "choose a smaller width"
+        )
+    return width, height
+
+
 def render_world(
     world: World,
     width: int = 640,
@@ -48,39 +91,55 @@ def render_world(
 ) -> np.ndarray:
     """Draw ``world`` as an ``(H, W, 3)`` ``uint8`` image ``width`` pixels wide.
 
+    The drawing time grows linearly with the house: rooms, walls and objects are
+    drawn as one collection each.
+
     Args:
         world: The world to draw.
-        width: Image width in pixels; the height follows the house's aspect ratio.
+        width: Image width in pixels, 64 to :data:`MAX_IMAGE_SIDE`; the height follows
+            the house's aspect ratio and is bounded the same way.
         title: Text above the plan (the layout's name and the robot's room if None).
         cones: Draw the cameras' fields of view.
         trajectory: Draw the path driven so far.
-        labels: Write object classes and door ids.
+        labels: Write room names, object classes and door ids (only at
+            :data:`MIN_LABEL_PX_PER_M` pixels per metre or more, where they are legible).
+
+    Raises:
+        ValueError: the image would be smaller or larger than the bounds above.
     """
-    if not isinstance(width, int) or width < 64:
-        raise ValueError(f"render_world: width must be an integer >= 64, got {width!r}")
+    width, height = image_size(world, width)
     from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.collections import LineCollection, PatchCollection
     from matplotlib.figure import Figure
     from matplotlib.patches import Circle, Polygon, Rectangle, Wedge
 
     geo = world.geometry
     b = geo.bounds
-    pad = 0.4
+    pad = _PAD_M
     span_x, span_y = b.width + 2 * pad, b.height + 2 * pad
     dpi = 100
-    height = max(64, round(width * (span_y + 0.5) / span_x))
     fig = Figure(figsize=(width / dpi, height / dpi), dpi=dpi)
     canvas = FigureCanvasAgg(fig)
-    ax = fig.add_axes((0.0, 0.0, 1.0, span_y / (span_y + 0.5)))
+    ax = fig.add_axes((0.0, 0.0, 1.0, span_y / (span_y + _TITLE_M)))
     ax.set_xlim(b.x0 - pad, b.x1 + pad)
     ax.set_ylim(b.y0 - pad, b.y1 + pad)
     ax.set_aspect("equal")
     ax.axis("off")
     font = max(5.0, width / 110.0)
+    labels = labels and width / span_x >= MIN_LABEL_PX_PER_M
 
-    for room in world.layout.rooms:
-        r = room.rect
-        ax.add_patch(Rectangle((r.x0, r.y0), r.width, r.height, color=_ROOM_FILL, zorder=0))
-        if labels:
+    rooms = world.layout.rooms
+    ax.add_collection(
+        PatchCollection(
+            [Rectangle((r.rect.x0, r.rect.y0), r.rect.width, r.rect.height) for r in rooms],
+            facecolor=_ROOM_FILL,
+            edgecolor=_ROOM_FILL,
+            zorder=0,
+        )
+    )
+    if labels:
+        for room in rooms:
+            r = room.rect
             ax.text(
                 r.x0 + 0.15,
                 r.y1 - 0.15,
@@ -92,16 +151,31 @@ def render_world(
                 zorder=1,
             )
     line_w = max(1.0, geo.wall_radius * 2 * width / span_x * 72 / dpi)
-    for x0, y0, x1, y1 in geo.walls:
-        ax.plot([x0, x1], [y0, y1], color=_WALL, linewidth=line_w, solid_capstyle="round", zorder=3)
+    ax.add_collection(
+        LineCollection(
+            [((x0, y0), (x1, y1)) for x0, y0, x1, y1 in geo.walls],
+            colors=_WALL,
+            linewidths=line_w,
+            capstyle="round",
+            zorder=3,
+        )
+    )
     if labels:
         for did, dg in geo.doors.items():
             ax.text(
                 *dg.center, did, fontsize=font, ha="center", va="center", color="#2f855a", zorder=4
             )
-    for o in world.layout.objects:
-        ax.add_patch(Polygon(list(o.corners()), closed=True, color=_OBJECT, ec="#7b5e2b", zorder=2))
-        if labels:
+    objects = world.layout.objects
+    ax.add_collection(
+        PatchCollection(
+            [Polygon(list(o.corners()), closed=True) for o in objects],
+            facecolor=_OBJECT,
+            edgecolor="#7b5e2b",
+            zorder=2,
+        )
+    )
+    if labels:
+        for o in objects:
             ax.text(
                 o.pose[0],
                 o.pose[1],
@@ -158,7 +232,9 @@ def render_world(
         title = (
             f"{world.layout.name}: robot in {world.current_room()}, target {world.layout.target}"
         )
-    fig.text(0.5, 1.0 - 0.25 / (span_y + 0.5), title, ha="center", va="center", fontsize=font * 1.2)
+    fig.text(
+        0.5, 1.0 - 0.25 / (span_y + _TITLE_M), title, ha="center", va="center", fontsize=font * 1.2
+    )
     canvas.draw()
     image = np.asarray(canvas.buffer_rgba())[..., :3].copy()
     return image
@@ -197,7 +273,10 @@ def render_episode(world: World, perception: Any = None, width: int = 640) -> np
     semantic_map = getattr(perception, "semantic_map", None)
     if semantic_map is None:
         return house
-    return np.vstack([house, _text_panel(["semantic map", *map_lines(semantic_map)], width)])
+    lines = map_lines(semantic_map)
+    if len(lines) > MAX_PANEL_LINES:
+        lines = [*lines[: MAX_PANEL_LINES - 1], f"... and {len(lines) - MAX_PANEL_LINES + 1} more"]
+    return np.vstack([house, _text_panel(["semantic map", *lines], width)])
 
 
 def _text_panel(lines: list[str], width: int) -> np.ndarray:
@@ -221,16 +300,9 @@ def save_png(image: np.ndarray, path: str | os.PathLike[str]) -> Path:
     """Write an ``(H, W, 3)`` ``uint8`` image to ``path`` as PNG, atomically."""
     import matplotlib.image
 
-    target = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=".render-", suffix=".png", dir=target.parent or ".")
-    os.close(fd)
-    try:
-        matplotlib.image.imsave(tmp, image, format="png")
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return target
+    buffer = io.BytesIO()
+    matplotlib.image.imsave(buffer, image, format="png")
+    return atomic_write_bytes(path, buffer.getvalue())
 
 
 class HumanWindow:
