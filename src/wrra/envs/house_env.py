@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import math
+import numbers
+from collections.abc import Mapping
 from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
@@ -21,6 +24,54 @@ __all__ = ["HouseEnv", "Rewards"]
 _RESET_OPTIONS = frozenset({"layout", "target", "house"})
 
 
+# Argument checks of the constructor and reset(): wrong types fail here, named, instead
+# of being coerced (int("60")) or failing later in the episode.
+def _is_number(value: object) -> bool:
+    return isinstance(value, numbers.Real) and not isinstance(value, bool)
+
+
+def _is_count(value: object) -> bool:
+    return isinstance(value, numbers.Integral) and not isinstance(value, bool)
+
+
+def _check_arguments(family: object, houses: object, max_behaviors: object, rewards: object):
+    if houses is not None:
+        if not _is_count(houses) or houses < 1:
+            raise ConfigError(f"HouseEnv: houses must be an integer >= 1, got {houses!r}")
+        if family is None:
+            raise ConfigError("HouseEnv: houses= needs family=")
+    if not _is_count(max_behaviors) or max_behaviors < 1:
+        raise ConfigError(f"HouseEnv: max_behaviors must be an integer >= 1, got {max_behaviors!r}")
+    if rewards is not None and not isinstance(rewards, Rewards):
+        raise ConfigError(
+            f"HouseEnv: rewards must be a Rewards(...), got {type(rewards).__name__} {rewards!r}"
+        )
+
+
+def _reset_options(options: object) -> dict[str, Any]:
+    if options is None:
+        return {}
+    if not isinstance(options, Mapping):
+        raise ConfigError(
+            f"HouseEnv.reset: options must be a mapping (dict), got {type(options).__name__}"
+        )
+    options = dict(options)
+    unknown = sorted(set(options) - _RESET_OPTIONS, key=repr)
+    if unknown:
+        raise ConfigError(
+            f"HouseEnv.reset: unknown option(s) {unknown}; expected {sorted(_RESET_OPTIONS)}"
+        )
+    house = options.get("house")
+    if house is not None and (not _is_count(house) or house < 0):
+        raise ConfigError(
+            f"HouseEnv.reset: options['house'] must be an integer >= 0, got {house!r}"
+        )
+    target = options.get("target")
+    if target is not None and not isinstance(target, str):
+        raise ConfigError(f"HouseEnv.reset: options['target'] must be a room class, got {target!r}")
+    return options
+
+
 @dataclass(frozen=True, slots=True)
 class Rewards:
     """Reward components; each step's components are also reported in ``info["reward_terms"]``."""
@@ -37,8 +88,8 @@ class Rewards:
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
-            if not isinstance(value, int | float) or value < 0:
-                raise ConfigError(f"Rewards.{f.name}: expected a number >= 0, got {value!r}")
+            if not _is_number(value) or not math.isfinite(value) or value < 0:
+                raise ConfigError(f"Rewards.{f.name}: expected a finite number >= 0, got {value!r}")
 
 
 class HouseEnv(gymnasium.Env[Situation, Atom]):
@@ -139,10 +190,7 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
 
             if family not in FAMILIES:
                 raise ValueError(f"HouseEnv: family={family!r}; expected one of {FAMILIES}")
-        if houses is not None and (family is None or int(houses) < 1):
-            raise ValueError("HouseEnv: houses= needs family= and must be >= 1")
-        if int(max_behaviors) < 1:
-            raise ValueError(f"HouseEnv: max_behaviors must be >= 1, got {max_behaviors}")
+        _check_arguments(family, houses, max_behaviors, rewards)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
                 f"HouseEnv: render_mode={render_mode!r}; expected one of "
@@ -260,12 +308,7 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
     # ---------------------------------------------------------------- gym API
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
-        options = dict(options or {})
-        unknown = sorted(set(options) - _RESET_OPTIONS)
-        if unknown:
-            raise ValueError(
-                f"HouseEnv.reset: unknown option(s) {unknown}; expected {sorted(_RESET_OPTIONS)}"
-            )
+        options = _reset_options(options)
         from wrra.envs.oracle import oracle_route
         from wrra.envs.world import World
         from wrra.kb import OmicsKB
