@@ -86,3 +86,170 @@ def test_transfer_command_compares_transfer_with_scratch(tmp_path: Path):
 def test_bench_transfer_rejects_an_unknown_method(tmp_path: Path):
     proc = wrra("bench", "transfer", "--quick", "--methods", "a-star", "--out", str(tmp_path))
     assert proc.returncode == 2 and "a-star" in proc.stderr
+
+
+# --------------------------------------------------------------- bad arguments, at once
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["evaluate", "--policy", "p.json", "--seed", "-1"],
+        ["evaluate", "--policy", "p.json", "--episodes", "0"],
+        ["evaluate", "--policy", "p.json", "--houses", "0"],
+        ["case-study", "--seed", "-1"],
+        ["case-study", "--seed", "one"],
+        ["train", "--episodes", "1", "--out", "o", "--seed", "-1"],
+        ["train", "--episodes", "0", "--out", "o"],
+        ["train", "--episodes", "1", "--out", "o", "--max-behaviors", "-5"],
+        ["kb", "query", "Sofa", "--lam", "x"],
+    ],
+)
+def test_bad_numbers_are_refused_at_parse_time(argv, capsys, monkeypatch, tmp_path):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    assert info.value.code == 2
+    err = capsys.readouterr().err
+    assert "error: argument" in err and "Traceback" not in err
+    assert list(tmp_path.iterdir()) == []  # nothing was started
+
+
+def _no_work(*args, **kwargs):
+    raise AssertionError("work started before the arguments were checked")
+
+
+@pytest.mark.parametrize("where", ["file", "under-file"])
+def test_train_checks_out_before_any_work(tmp_path, capsys, monkeypatch, where):
+    import wrra.commands.train as train
+
+    monkeypatch.setattr(train, "make_env", _no_work)
+    blocker = tmp_path / "taken"
+    blocker.write_text("not a folder", encoding="utf-8")
+    out = blocker if where == "file" else blocker / "run"
+    assert main(["train", "--episodes", "5", "--out", str(out), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith(f"wrra train: error: --out {out}")
+    assert blocker.read_text(encoding="utf-8") == "not a folder"
+
+
+def test_train_with_houses_but_a_layout_is_refused(tmp_path, capsys):
+    argv = [
+        "train",
+        "--layout",
+        "paper",
+        "--houses",
+        "2",
+        "--episodes",
+        "1",
+        "--out",
+        str(tmp_path),
+    ]
+    assert main(argv) == 2
+    assert "--houses needs --family" in capsys.readouterr().err
+
+
+def test_ctrl_c_during_train_saves_what_was_learned(tmp_path, capsys, monkeypatch):
+    from wrra.relational.policy import AbstractPolicy, load_q_abstract
+    from wrra.relational.sarsa import TwoLevelSarsa
+
+    real = TwoLevelSarsa._episode
+    calls = []
+
+    def interrupted_third_episode(self, *args, **kwargs):
+        calls.append(1)
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        return real(self, *args, **kwargs)
+
+    monkeypatch.setattr(TwoLevelSarsa, "_episode", interrupted_third_episode)
+    out = tmp_path / "run"
+    argv = ["train", "--episodes", "50", "--seed", "2", "--out", str(out), "--no-progress"]
+    assert main(argv) == 130
+    captured = capsys.readouterr()
+    assert captured.err.count("\n") == 1
+    assert "interrupted after 2 of 50 episodes" in captured.err and str(out) in captured.err
+    assert sorted(p.name for p in out.iterdir()) == [
+        "episodes.csv",
+        "policy.json",
+        "q_abstract.json",
+    ]
+    with open(out / "episodes.csv", newline="", encoding="utf-8") as fh:
+        assert [int(r["episode"]) for r in csv.DictReader(fh)] == [0, 1]
+    assert len(AbstractPolicy.load(out / "policy.json")) > 0  # a usable, non-empty policy
+    q = load_q_abstract(out / "q_abstract.json")
+    assert q and all(isinstance(v, float) for row in q.values() for v in row.values())
+
+
+def test_ctrl_c_in_any_command_exits_130_in_one_line(capsys, monkeypatch):
+    import wrra.commands.case_study as case_study
+
+    def interrupted(**kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(case_study, "run_case_study", interrupted)
+    assert main(["case-study"]) == 130
+    assert capsys.readouterr().err == "wrra case-study: interrupted\n"
+
+
+# --------------------------------------------------------------- case-study exit codes
+
+
+def test_case_study_exit_code_when_the_target_is_reached(capsys):
+    assert main(["case-study"]) == 0
+    assert "Target room reached" in capsys.readouterr().out
+
+
+def test_case_study_exit_code_when_the_episode_fails(capsys, monkeypatch):
+    import functools
+
+    import wrra.commands.case_study as case_study
+    from wrra.envs.case_study import run_case_study
+
+    # Two behaviors are too few to reach the kitchen: the episode ends unsuccessful.
+    monkeypatch.setattr(
+        case_study, "run_case_study", functools.partial(run_case_study, max_steps=2)
+    )
+    assert main(["case-study"]) == case_study.EXIT_NOT_REACHED == 3
+    assert "Target room NOT reached" in capsys.readouterr().out
+
+
+def test_case_study_crash_is_not_reported_as_a_failed_episode(monkeypatch):
+    import wrra.commands.case_study as case_study
+
+    def crash(**kwargs):
+        raise RuntimeError("a bug")
+
+    monkeypatch.setattr(case_study, "run_case_study", crash)
+    # Not turned into an exit code: Python prints the traceback and exits with 1.
+    with pytest.raises(RuntimeError, match="a bug"):
+        main(["case-study"])
+
+
+def test_case_study_exit_codes_are_documented():
+    proc = wrra("case-study", "--help")
+    assert "3 episode ended without reaching it" in " ".join(proc.stdout.split())
+
+
+def test_case_study_checks_render_before_any_work(tmp_path, capsys, monkeypatch):
+    import wrra.commands.case_study as case_study
+
+    monkeypatch.setattr(case_study, "run_case_study", _no_work)
+    blocker = tmp_path / "frames"
+    blocker.write_text("", encoding="utf-8")
+    assert main(["case-study", "--render", str(blocker)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f"--render {blocker}: is a file" in err
+
+
+def test_command_modules_import_command_error_from_errors():
+    import ast
+
+    import wrra.commands
+
+    folder = Path(wrra.commands.__file__).parent
+    mine = ["_env_args", "case_study", "evaluate", "kb", "render", "train"]
+    for name in mine:
+        tree = ast.parse((folder / f"{name}.py").read_text(encoding="utf-8"))
+        sources = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
+        assert "wrra.cli" not in sources, name

@@ -3,6 +3,10 @@
 Each subcommand lives in ``wrra.commands.<name>`` and is imported only when used, so
 ``wrra kb query`` never pays for torch or pymunk. A command module exposes
 ``add_arguments(parser)`` and ``run(args) -> int``.
+
+Exit codes shared by every command: 0 success; 2 bad input (argparse's usage errors
+and the library's own errors, printed as one line); 130 interrupted (Ctrl-C); 1 an
+unexpected error, with Python's traceback. ``case-study`` adds 3 (see its help).
 """
 
 from __future__ import annotations
@@ -12,11 +16,16 @@ import importlib
 import sys
 from collections.abc import Sequence
 
-# Commands import it from here; it lives in wrra.errors so that ``python -m wrra.cli``
-# (where this module is __main__) catches the same class.
 from wrra.errors import CommandError, WrraError
 
-__all__ = ["COMMANDS", "CommandError", "build_parser", "main"]
+# CommandError stays importable from here for older callers; commands import it from
+# wrra.errors (nothing should import the entry point).
+__all__ = ["COMMANDS", "EXIT_BAD_INPUT", "EXIT_INTERRUPTED", "CommandError", "build_parser", "main"]
+
+#: Exit code of bad input: one line on stderr, as argparse does for usage errors.
+EXIT_BAD_INPUT = 2
+#: Exit code after Ctrl-C (128 + SIGINT, as shells report it).
+EXIT_INTERRUPTED = 130
 
 # name -> (module, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -49,13 +58,16 @@ def build_parser(argv: Sequence[str] = ()) -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     args_list = list(sys.argv[1:] if argv is None else argv)
     args = build_parser(args_list).parse_args(args_list)
-    module = importlib.import_module(args._module)
     try:
+        module = importlib.import_module(args._module)
         return int(module.run(args) or 0)
-    except (CommandError, WrraError) as exc:
+    except WrraError as exc:  # CommandError included
         # Bad input named by the library: one line, never a traceback.
         print(f"wrra {args.command}: error: {exc}", file=sys.stderr)
-        return 2
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print(f"wrra {args.command}: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":  # pragma: no cover

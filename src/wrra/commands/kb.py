@@ -11,8 +11,9 @@ import argparse
 import json
 from collections.abc import Mapping, Sequence
 
-from wrra.cli import CommandError
-from wrra.errors import WrraError
+from wrra.errors import CommandError, WrraError
+from wrra.kb import OmicsKB
+from wrra.kb.names import listing_name
 
 __all__ = ["add_arguments", "format_listing", "run"]
 
@@ -46,8 +47,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def format_listing(probs: Mapping[str, float], rooms: Sequence[str]) -> list[str]:
     """The paper's listing lines: ``Room = 'knowrob.owl#R'`` / ``Pr = p ;`` per room."""
-    from wrra.kb.names import listing_name
-
     lines = []
     for room in rooms:
         lines.append(f"Room = '{listing_name(room)}'")
@@ -56,8 +55,6 @@ def format_listing(probs: Mapping[str, float], rooms: Sequence[str]) -> list[str
 
 
 def _query(args: argparse.Namespace) -> dict:
-    from wrra.kb import OmicsKB
-
     kb = OmicsKB.from_rdf(*args.rdf, lam=args.lam) if args.rdf else OmicsKB.load(lam=args.lam)
     order = kb.room_listing_order
     per_object = []

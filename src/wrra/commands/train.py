@@ -1,56 +1,91 @@
-"""``wrra train``: learn with two-level SARSA and save its abstract policy."""
+"""``wrra train``: learn with two-level SARSA and save its abstract policy.
+
+Ctrl-C stops learning: what was learned so far (policy.json, q_abstract.json and the
+finished episodes in episodes.csv) is saved, one line says so, and the exit code is
+130. Every file is written atomically, so an interrupted save leaves the previous
+file, never half of a new one.
+"""
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import csv
-import os
-import tempfile
+import io
+import signal
+import sys
+import threading
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 
-from wrra.cli import CommandError
+from wrra.bench.plots import plot_learning_curve
+from wrra.commands._checks import check_output_dir, non_negative_int, positive_int
 from wrra.commands._env_args import add_env_arguments, make_env
+from wrra.files import atomic_write_text
+from wrra.relational.config import SarsaConfig
+from wrra.relational.records import EpisodeRecord
+from wrra.relational.sarsa import TwoLevelSarsa
+
+__all__ = ["EXIT_INTERRUPTED", "add_arguments", "run", "write_episodes_csv"]
+
+#: Exit code after Ctrl-C (128 + SIGINT, as shells report it).
+EXIT_INTERRUPTED = 130
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_env_arguments(parser, default_family=None)
-    parser.add_argument("--episodes", type=int, required=True, help="learning episodes")
-    parser.add_argument("--seed", type=int, default=0, help="learner seed (0)")
+    parser.add_argument("--episodes", type=positive_int, required=True, help="learning episodes")
+    parser.add_argument("--seed", type=non_negative_int, default=0, help="learner seed (0)")
     parser.add_argument("--ground-only", action="store_true", help="plain ground SARSA")
     parser.add_argument("--out", required=True, metavar="DIR", help="folder for the outputs")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
-def write_episodes_csv(records, path: Path) -> None:
+def write_episodes_csv(records: Sequence[EpisodeRecord], path: Path) -> None:
     """One row per episode (atomic write)."""
     rows = [r.as_row() for r in records]
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".episodes-", suffix=".csv")
+    text = io.StringIO(newline="")
+    writer = csv.DictWriter(text, fieldnames=list(rows[0]) if rows else ["episode"])
+    writer.writeheader()
+    writer.writerows(rows)
+    atomic_write_text(path, text.getvalue())
+
+
+@contextlib.contextmanager
+def _no_interrupt() -> Iterator[None]:
+    """Ignore Ctrl-C while saving (a save that is interrupted would lose the run)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
-        with os.fdopen(fd, "w", newline="", encoding="utf-8") as fh:
-            writer = csv.DictWriter(fh, fieldnames=list(rows[0]) if rows else ["episode"])
-            writer.writeheader()
-            writer.writerows(rows)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _save(agent: TwoLevelSarsa, records: Sequence[EpisodeRecord], out: Path) -> None:
+    with _no_interrupt():
+        agent.save(out / "policy.json", out / "q_abstract.json")
+        write_episodes_csv(records, out / "episodes.csv")
 
 
 def run(args: argparse.Namespace) -> int:
-    from wrra.relational.config import SarsaConfig
-    from wrra.relational.sarsa import TwoLevelSarsa
-
-    if args.episodes < 1:
-        raise CommandError("--episodes must be at least 1")
+    out = check_output_dir(args.out)
     env = make_env(args)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     agent = TwoLevelSarsa(SarsaConfig(seed=args.seed, use_abstract=not args.ground_only))
-    records = agent.learn(env, args.episodes, progress=not args.no_progress)
-    agent.save(out / "policy.json", out / "q_abstract.json")
-    write_episodes_csv(records, out / "episodes.csv")
-    from wrra.bench.plots import plot_learning_curve
-
+    records: list[EpisodeRecord] = []
+    try:
+        agent.learn(env, args.episodes, callback=records.append, progress=not args.no_progress)
+    except KeyboardInterrupt:
+        _save(agent, records, out)
+        print(
+            f"wrra train: interrupted after {len(records)} of {args.episodes} episodes; saved "
+            f"what was learned to {out}/policy.json, q_abstract.json and episodes.csv",
+            file=sys.stderr,
+        )
+        return EXIT_INTERRUPTED
+    _save(agent, records, out)
     plot_learning_curve(records, out / "curve.png")
     last = records[-min(10, len(records)) :]
     rate = sum(r.success for r in last) / len(last)

@@ -12,7 +12,10 @@ from pathlib import Path
 
 import gymnasium
 
+from wrra.envs.render import save_png
+from wrra.relational.abstraction import abstract
 from wrra.relational.logic import Atom, Situation
+from wrra.relational.policy import PaperPolicy
 
 __all__ = ["CaseStudyStep", "format_case_study", "run_case_study"]
 
@@ -52,10 +55,6 @@ def run_case_study(
     With ``render_dir``, one PNG per step (``step_00.png``, ...) shows the house, the
     trajectory so far and the semantic map.
     """
-    import wrra  # noqa: F401  (registers the ids)
-    from wrra.relational.abstraction import abstract
-    from wrra.relational.policy import PaperPolicy
-
     policy = policy if policy is not None else PaperPolicy()
     env = gymnasium.make(env_id, render_mode="rgb_array" if render_dir else None)
     base = env.unwrapped
@@ -69,7 +68,7 @@ def run_case_study(
     success = False
     for index in range(max_steps + 1):
         if out is not None:
-            _save_png(env.render(), out / f"step_{index:02d}.png")
+            save_png(env.render(), out / f"step_{index:02d}.png")
         valid = info["valid_behaviors"]
         behavior = _choose(policy, situation, valid) if valid else None
         steps.append(
@@ -93,12 +92,6 @@ def run_case_study(
             break
     env.close()
     return steps, success
-
-
-def _save_png(frame, path: Path) -> None:
-    from wrra.envs.render import save_png
-
-    save_png(frame, path)
 
 
 def format_case_study(steps: list[CaseStudyStep], success: bool) -> str:
