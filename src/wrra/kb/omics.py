@@ -245,12 +245,17 @@ class OmicsKB:
     def from_rdf(cls, *paths: str | os.PathLike[str], lam: float = 0.5) -> OmicsKB:
         """Load OMICS facts (and any ``rdfs:subClassOf`` pairs) from RDF files.
 
-        Files may be RDF/XML (``.rdf``, ``.owl``, ``.xml``) or Turtle (``.ttl``), under
-        either KnowRob IRI; all are merged into one graph.
+        Files may be RDF/XML (``.rdf``, ``.owl``, ``.xml``, and any other suffix) or
+        Turtle (``.ttl``; also N-Triples ``.nt`` and N3 ``.n3``), under either KnowRob
+        IRI; all are merged into one graph. Nothing outside the given files is read:
+        JSON-LD (``.jsonld``, ``.json``) is refused, and RDF/XML may declare only small
+        internal entities such as KnowRob's namespace shortcuts (limits in
+        :mod:`wrra.kb.xmlguard`).
 
         Raises:
-            KnowledgeBaseError: a file is missing or malformed, an entry lacks its
-                subject or object, or the files hold no entries.
+            KnowledgeBaseError: a file is missing, malformed or refused (external or
+                oversized entities, JSON-LD), an entry lacks its subject or object, or
+                the files hold no entries. The message names the file.
             ValueError: ``lam`` is outside (0, 1], or no path is given.
         """
         lam = _check_lam(lam)

@@ -116,9 +116,13 @@ def _parse(path: Path):
 def read_files(paths: Sequence[str | os.PathLike[str]]) -> LoadedFiles:
     """Parse RDF files (format from the suffix) and read their OMICS facts.
 
+    RDF/XML is checked by :func:`wrra.kb.xmlguard.check_rdf_xml` before rdflib
+    parses it; JSON-LD is refused (its contexts would be fetched).
+
     Raises:
-        KnowledgeBaseError: a file is missing or malformed, or an entry lacks (or
-            repeats) its subject or object; the message names the file and entry.
+        KnowledgeBaseError: a file is missing, malformed or refused, or an entry
+            lacks (or repeats) its subject or object; the message names the file and
+            entry.
     """
     import rdflib
     from rdflib.namespace import RDF, RDFS
