@@ -14,6 +14,8 @@ from kb_files import OLD, TINY_FACTS, knowrob_xml, turtle
 
 from wrra.kb import KnowledgeBaseError, OmicsKB
 
+pytestmark = pytest.mark.usefixtures("no_network")
+
 RDF_NS = "http://www.w3.org/1999/02/22-rdf-syntax-ns#"
 _NAMES = ("a", "b", "c", "k", "rdf")
 _FUZZ = settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])

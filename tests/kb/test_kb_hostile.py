@@ -16,6 +16,8 @@ from wrra.kb import KnowledgeBaseError, OmicsKB
 from wrra.kb.omics import MAX_ENTRIES
 from wrra.kb.xmlguard import MAX_ENTITY_CHARS, MAX_TEXT_EXPANSION, MAX_TEXT_REFERENCES
 
+pytestmark = pytest.mark.usefixtures("no_network")
+
 RDF_NS = "http://www.w3.org/1999/02/22-rdf-syntax-ns#"
 SECRET = "secret-marker-7f3a"
 
