@@ -181,6 +181,23 @@ def test_ctrl_c_during_train_saves_what_was_learned(tmp_path, capsys, monkeypatc
     assert q and all(isinstance(v, float) for row in q.values() for v in row.values())
 
 
+def test_ctrl_c_in_the_first_episode_keeps_an_earlier_run(tmp_path, capsys, monkeypatch):
+    from wrra.relational.sarsa import TwoLevelSarsa
+
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / "policy.json").write_text("earlier", encoding="utf-8")
+
+    def interrupted(self, *args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(TwoLevelSarsa, "_episode", interrupted)
+    assert main(["train", "--episodes", "5", "--out", str(out), "--no-progress"]) == 130
+    assert "nothing saved" in capsys.readouterr().err
+    assert [p.name for p in out.iterdir()] == ["policy.json"]
+    assert (out / "policy.json").read_text(encoding="utf-8") == "earlier"
+
+
 def test_ctrl_c_in_any_command_exits_130_in_one_line(capsys, monkeypatch):
     import wrra.commands.case_study as case_study
 

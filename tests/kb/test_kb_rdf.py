@@ -80,6 +80,23 @@ def test_write_facts_round_trip(tmp_path):
     assert sorted(p.name for p in path.parent.iterdir()) == ["facts.rdf"]  # no temp files
 
 
+def test_write_facts_is_atomic_and_respects_the_umask(tmp_path):
+    import os
+
+    path = tmp_path / "facts.rdf"
+    path.write_text("previous", encoding="utf-8")
+    old = os.umask(0o027)
+    try:
+        write_facts(TINY_COUNTS, path)
+    finally:
+        os.umask(old)
+    assert path.stat().st_mode & 0o777 == 0o640
+    assert [p.name for p in tmp_path.iterdir()] == ["facts.rdf"]
+    with pytest.raises(ValueError, match="negative"):
+        write_facts({"Kitchen": {"Cup": -1}}, path)
+    assert OmicsKB.from_rdf(path).entries == 5  # the failed write left the file as it was
+
+
 def test_missing_file(tmp_path):
     missing = tmp_path / "nope.rdf"
     with pytest.raises(KnowledgeBaseError, match=r"nope\.rdf.*does not exist"):

@@ -2,8 +2,9 @@
 
 Ctrl-C stops learning: what was learned so far (policy.json, q_abstract.json and the
 finished episodes in episodes.csv) is saved, one line says so, and the exit code is
-130. Every file is written atomically, so an interrupted save leaves the previous
-file, never half of a new one.
+130 (before the first episode has ended nothing is saved, so an earlier run's files
+in ``--out`` stay as they were). Every file is written atomically, so an interrupted
+save leaves the previous file, never half of a new one.
 """
 
 from __future__ import annotations
@@ -78,6 +79,12 @@ def run(args: argparse.Namespace) -> int:
     try:
         agent.learn(env, args.episodes, callback=records.append, progress=not args.no_progress)
     except KeyboardInterrupt:
+        if not records:  # keep an earlier run's files rather than replace them with nothing
+            print(
+                "wrra train: interrupted before the first episode ended; nothing saved",
+                file=sys.stderr,
+            )
+            return EXIT_INTERRUPTED
         _save(agent, records, out)
         print(
             f"wrra train: interrupted after {len(records)} of {args.episodes} episodes; saved "
