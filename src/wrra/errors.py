@@ -19,7 +19,29 @@ class UnknownConceptError(WrraError, KeyError):
 
 
 class LayoutError(WrraError, ValueError):
-    """A house layout is invalid; the message starts with the JSON path of the fault."""
+    """A house layout is invalid.
+
+    ``faults`` holds one line per fault, each starting with the JSON path of the fault
+    (after the file's path when the layout was read from a file); the message is those
+    lines joined by newlines.
+
+    >>> LayoutError.of(["rooms[0].id: must not be empty", "target: missing field"]).faults
+    ('rooms[0].id: must not be empty', 'target: missing field')
+    >>> LayoutError("name: missing field").faults
+    ('name: missing field',)
+    """
+
+    def __init__(self, message: str, faults: tuple[str, ...] | None = None) -> None:
+        super().__init__(message)
+        self.faults: tuple[str, ...] = tuple(faults) if faults else (message,)
+
+    @classmethod
+    def of(cls, faults: list[str] | tuple[str, ...]) -> LayoutError:
+        """One error listing every fault."""
+        return cls("\n".join(faults), tuple(faults))
+
+    def __reduce__(self):
+        return (type(self), (str(self), self.faults))
 
 
 class ConfigError(WrraError, ValueError):

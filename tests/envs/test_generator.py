@@ -1,4 +1,5 @@
-"""Procedural houses: every one validates, round-trips and is plausible; families differ."""
+"""Procedural houses: every family's houses validate, round-trip and are plausible;
+families are disjoint and each shows what it is for."""
 
 from __future__ import annotations
 
@@ -8,7 +9,17 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from wrra.envs.generator import FAMILIES, MAX_ROOMS, MIN_ROOMS, family_layouts, generate_layout
+from wrra.envs.dimensions import MIN_DOOR_WIDTH, WALL_THICKNESS
+from wrra.envs.generator import (
+    FAMILIES,
+    FAMILY_ROOMS,
+    HELD_OUT_FAMILIES,
+    MAX_ROOMS,
+    SOURCE_FAMILY,
+    draw_layout,
+    family_layouts,
+    generate_layout,
+)
 from wrra.envs.layout import HouseLayout
 from wrra.errors import LayoutError
 from wrra.kb import OmicsKB
@@ -32,34 +43,106 @@ def reachable(layout):
     return seen
 
 
-@settings(max_examples=40, deadline=None)
-@given(
-    seed=st.integers(0, 2**32 - 1),
-    family=st.sampled_from(FAMILIES),
-    rooms=st.none() | st.integers(MIN_ROOMS, MAX_ROOMS),
-)
-def test_generated_layouts_are_valid_and_plausible(seed, family, rooms):
-    kb = OmicsKB.load()
-    layout = generate_layout(seed, family=family, rooms=rooms)
+def check_common(layout, kb, family, seed, rooms):
+    """What every family's houses share: valid, round-trip exactly, connected, plausible."""
     assert layout.validate(kb) is layout
     text = json.dumps(layout.to_json())
     again = HouseLayout.from_json(json.loads(text))
     assert again == layout and json.dumps(again.to_json()) == text
-    assert MIN_ROOMS <= len(layout.rooms) <= MAX_ROOMS
+    low, high = FAMILY_ROOMS[family]
+    assert low <= len(layout.rooms) <= high
     if rooms is not None:
         assert len(layout.rooms) == rooms
     assert layout.name == f"{family}-{seed}" + ("" if rooms is None else f"-r{rooms}")
     assert reachable(layout) == {r.id for r in layout.rooms}
     assert len(layout.doors) >= len(layout.rooms) - 1
     for room in layout.rooms:
-        assert room.rect.width >= 3.0 - 1e-9 and room.rect.height >= 3.0 - 1e-9
-        inside = [o for o in layout.objects if o.room == room.id]
-        assert 1 <= len(inside) <= 4
         typical = set(kb.typical_objects(room.room_class))
-        assert {o.object_class for o in inside} <= typical
+        assert {o.object_class for o in layout.objects if o.room == room.id} <= typical
     assert len(layout.rooms_of_class("Kitchen")) <= 1
     assert layout.room(layout.start.room).room_class != layout.target
     assert layout.rooms_of_class(layout.target)
+
+
+@st.composite
+def family_seed_rooms(draw):
+    family = draw(st.sampled_from(FAMILIES))
+    low, high = FAMILY_ROOMS[family]
+    return family, draw(st.integers(0, 2**32 - 1)), draw(st.none() | st.integers(low, high))
+
+
+@settings(max_examples=40, deadline=None)
+@given(args=family_seed_rooms())
+def test_generated_layouts_of_every_family_are_valid_and_plausible(args):
+    family, seed, rooms = args
+    kb = OmicsKB.load()
+    layout = generate_layout(seed, family=family, rooms=rooms)
+    check_common(layout, kb, family, seed, rooms)
+    if family in ("train", "eval"):
+        for room in layout.rooms:
+            assert room.rect.width >= 3.0 - 1e-9 and room.rect.height >= 3.0 - 1e-9
+            assert 1 <= len(layout.objects_in(room.id)) <= 4
+
+
+def test_stress_houses_are_narrow_long_with_the_narrowest_doors(kb):
+    houses = family_layouts("stress", 30, kb=kb)
+    assert {d.width for h in houses for d in h.doors} == {MIN_DOOR_WIDTH}
+    sides = [min(r.rect.width, r.rect.height) for h in houses for r in h.rooms]
+    longs = [max(r.rect.width, r.rect.height) for h in houses for r in h.rooms if h.rooms[0] != r]
+    assert min(sides) == pytest.approx(1.0) and max(longs) <= 12.0 + 1e-9
+    assert max(longs) > 10.0
+    assert max(len(h.rooms) for h in houses) > MAX_ROOMS
+    # Furniture reaches the limit: a passage of barely MIN_DOOR_WIDTH across some room.
+    tight = 0
+    for h in houses:
+        for r in h.rooms:
+            inner = min(r.rect.width, r.rect.height) - WALL_THICKNESS
+            objs = h.objects_in(r.id)
+            across = [min(o.footprint) for o in objs]
+            if len(across) >= 2 and inner - sum(sorted(across)[-2:]) < MIN_DOOR_WIDTH + 0.1:
+                tight += 1
+    assert tight >= 3
+
+
+def test_most_stress_draws_validate(kb):
+    valid = 0
+    for seed in range(60):
+        try:
+            draw_layout(seed, "stress", kb=kb).validate(kb)
+            valid += 1
+        except LayoutError as exc:
+            assert all(f.startswith("rooms[") for f in exc.faults), exc.faults
+    assert valid >= 0.9 * 60
+
+
+def test_large_houses_have_two_hallways_with_six_doors_or_more(kb):
+    for house in family_layouts("large", 10, kb=kb):
+        halls = house.rooms_of_class("Hallway")
+        assert len(halls) == 2
+        assert all(len(house.doors_of(h.id)) >= 6 for h in halls)
+        assert 9 <= len(house.rooms) <= 14
+
+
+def test_grid_houses_are_grids_with_many_loops(kb):
+    loops = []
+    for house in family_layouts("grid", 20, kb=kb):
+        xs = {r.rect.x0 for r in house.rooms}
+        ys = {r.rect.y0 for r in house.rooms}
+        assert 2 <= min(len(xs), len(ys)) <= max(len(xs), len(ys)) <= min(len(xs), len(ys)) + 2
+        assert len(xs) * len(ys) - len(house.rooms) <= max(len(xs), len(ys)) // 2
+        loops.append(len(house.doors) - (len(house.rooms) - 1))
+    assert min(loops) >= 1 and sum(loops) / len(loops) >= 2.5
+
+
+def test_every_pair_of_families_is_disjoint(kb):
+    shapes = {f: {_shape(h) for h in family_layouts(f, 8, kb=kb)} for f in FAMILIES}
+    names = {f: {h.name for h in family_layouts(f, 8, kb=kb)} for f in FAMILIES}
+    for a in FAMILIES:
+        for b in FAMILIES:
+            if a < b:
+                assert not shapes[a] & shapes[b] and not names[a] & names[b]
+    assert HELD_OUT_FAMILIES == ("eval", "stress", "large", "grid")
+    assert SOURCE_FAMILY == "train"
 
 
 def test_same_arguments_same_house(kb):
@@ -111,6 +194,8 @@ def test_houses_vary_in_shape_and_connectivity(kb):
         ({"seed": 1.5}, "^seed: expected a non-negative integer"),
         ({"seed": 1, "rooms": 3}, "^rooms: expected an integer from 4 to 12, got 3"),
         ({"seed": 1, "rooms": 13}, "^rooms: expected an integer from 4 to 12, got 13"),
+        ({"seed": 1, "family": "large", "rooms": 8}, "^rooms: expected an integer from 9 to 14"),
+        ({"seed": 1, "family": "stress", "rooms": 15}, "^rooms: expected an integer from 4 to 14"),
     ],
 )
 def test_bad_arguments(kwargs, match, kb):

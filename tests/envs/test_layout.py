@@ -104,16 +104,18 @@ def test_save_writes_atomically_and_reloads(tmp_path):
 def test_file_errors_name_the_file(tmp_path):
     bad = tmp_path / "bad.json"
     bad.write_text("{not json", encoding="utf-8")
-    with pytest.raises(LayoutError, match=r"^.*bad\.json: not valid JSON \(line 1"):
+    with pytest.raises(LayoutError, match=r"^.*bad\.json: line 1 column 2"):
         HouseLayout.from_json(bad, kb=KB)
     data = base()
     data["doors"][1]["rooms"][1] = "r9"
     bad.write_text(json.dumps(data), encoding="utf-8")
     with pytest.raises(LayoutError) as info:
         HouseLayout.from_json(bad, kb=KB)
-    assert str(info.value).startswith("doors[1].rooms[1]: no room 'r9'")
-    assert str(bad) in str(info.value)
-    with pytest.raises(LayoutError, match="cannot read"):
+    assert info.value.faults == (
+        f"{bad}: doors[1].rooms[1]: no room 'r9'",
+        f"{bad}: rooms[2]: room 'c' is not reachable from the start room 'a' through doors",
+    )
+    with pytest.raises(LayoutError, match=r"absent\.json: cannot be read"):
         HouseLayout.from_json(tmp_path / "absent.json", kb=KB)
 
 

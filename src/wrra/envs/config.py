@@ -24,6 +24,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, fields
 from typing import Any
 
+from wrra.envs.dimensions import ROBOT_RADIUS, WALL_THICKNESS
 from wrra.errors import ConfigError
 
 __all__ = ["WorldConfig"]
@@ -57,7 +58,7 @@ class WorldConfig:
     """Overlap in metres that pymunk tolerates before pushing shapes apart."""
 
     # -- robot ---------------------------------------------------------------
-    robot_radius_m: float = 0.25
+    robot_radius_m: float = ROBOT_RADIUS
     """Radius of the disc-shaped wheeled base in metres."""
     robot_mass_kg: float = 20.0
     """Mass of the base in kilograms."""
@@ -71,7 +72,7 @@ class WorldConfig:
     """Largest change of turning rate in rad/s²."""
 
     # -- house ---------------------------------------------------------------
-    wall_thickness_m: float = 0.10
+    wall_thickness_m: float = WALL_THICKNESS
     """Wall thickness in metres; walls are segments of radius half this, centred on
     the room rectangles' edges."""
 

@@ -1,35 +1,59 @@
-"""Seeded procedural houses in two disjoint seed families, ``train`` and ``eval``.
+"""Seeded procedural houses in disjoint families: ``train`` (the only source of
+training houses) and the held-out ``eval``, ``stress``, ``large`` and ``grid``.
 
 >>> layout = generate_layout(7, family="eval")  # doctest: +SKIP
 >>> layout.name
 'eval-7'
 
-Each house has 4 to 12 rooms of at least 3 m x 3 m. Half of the plans are a hallway
-hub with a row of rooms on one or both sides; the others are a grid of columns and
-rows whose cells are merged into rooms of varied sizes (and whose corners are
-sometimes left out, giving L-shaped outlines). Doors join rooms that share a wall:
-first a random spanning tree of the room adjacency, so every room is reachable, then
-sometimes a few more doors, which make loops. Room classes are plausible (exactly one
-kitchen, at least one living room, bedroom and bathroom where there is room, bigger
+``train`` and ``eval`` houses have 4 to 12 rooms of at least 3 m x 3 m. Half of the
+plans are a hallway hub with a row of rooms on one or both sides; the others are a grid
+of columns and rows whose cells are merged into rooms of varied sizes (and whose
+corners are sometimes left out, giving L-shaped outlines). Doors join rooms that share
+a wall: first a random spanning tree of the room adjacency, so every room is reachable,
+then sometimes a few more doors, which make loops. Room classes are plausible (exactly
+one kitchen, at least one living room, bedroom and bathroom where there is room, bigger
 classes in bigger rooms) and each room holds 1 to 4 objects drawn from the KB's typical
 objects for its class, placed against the walls, clear of door fronts and of the
 room's centre. The robot starts at the centre of a room not of the target class.
 
-The two families draw from ``numpy.random.SeedSequence([family_key, seed])`` with a
-distinct key per family, so no evaluation house is ever generated in training.
+The held-out families test what ``train`` does not show:
+
+- ``stress`` (4 to 14 rooms): a corridor 1 to 2 m deep with rooms 1 to 3 m wide and up
+  to 12 m long on its sides, every door :data:`~wrra.envs.dimensions.MIN_DOOR_WIDTH`
+  wide, and furniture along the walls up to the clearance limits (a passage of
+  ``MIN_DOOR_WIDTH`` kept across each room, door fronts kept
+  :data:`~wrra.envs.dimensions.DOOR_CLEARANCE` clear). Some draws fail validation (the
+  furniture closes a passage); :func:`draw_layout` returns a draw as it is, and
+  :func:`generate_layout` draws again until one validates.
+- ``large`` (9 to 14 rooms): two parallel hallways with a row of rooms between them and
+  one outside each; every room between them opens onto both, so each hallway has 6 or
+  more doors and the house has loops.
+- ``grid`` (6 to 14 rooms): a grid of rooms with most neighbouring pairs joined by a
+  door, so many loops.
+
+Each family draws from ``numpy.random.SeedSequence([family_key, seed])`` with a
+distinct key per family, and names its houses ``"<family>-<seed>"``, so no two
+families ever share a house.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
+import networkx as nx
 import numpy as np
 
-from wrra.envs.layout import (
+from wrra.envs.dimensions import (
     DOOR_CLEARANCE,
     DOOR_WALL_MARGIN,
+    MIN_DOOR_WIDTH,
+    PASSAGE_CLEARANCE,
+    ROBOT_RADIUS,
     WALL_THICKNESS,
+)
+from wrra.envs.layout_types import (
     ConceptSource,
     Door,
     HouseLayout,
@@ -37,22 +61,48 @@ from wrra.envs.layout import (
     Rect,
     Room,
     Start,
-    default_kb,
-    point_polygon_distance,
-    polygons_overlap,
-    shared_wall,
 )
+from wrra.envs.layout_validation import default_kb
+from wrra.envs.planar import point_polygon_distance, polygons_overlap, shared_wall
 from wrra.errors import LayoutError
 
-__all__ = ["FAMILIES", "MAX_ROOMS", "MIN_ROOMS", "family_layouts", "generate_layout"]
+__all__ = [
+    "FAMILIES",
+    "FAMILY_ROOMS",
+    "HELD_OUT_FAMILIES",
+    "MAX_ROOMS",
+    "MIN_ROOMS",
+    "SOURCE_FAMILY",
+    "draw_layout",
+    "family_layouts",
+    "generate_layout",
+]
 
-#: The seed families: training houses and evaluation houses never coincide.
-FAMILIES: tuple[str, ...] = ("train", "eval")
-#: Fewest and most rooms of a generated house.
+#: The seed families; no two ever share a house.
+FAMILIES: tuple[str, ...] = ("train", "eval", "stress", "large", "grid")
+#: The only family that training draws from.
+SOURCE_FAMILY = "train"
+#: The families that evaluation draws from, never used in training.
+HELD_OUT_FAMILIES: tuple[str, ...] = tuple(f for f in FAMILIES if f != SOURCE_FAMILY)
+#: Fewest and most rooms of a ``train`` or ``eval`` house.
 MIN_ROOMS, MAX_ROOMS = 4, 12
+#: Fewest and most rooms of a house, per family.
+FAMILY_ROOMS: dict[str, tuple[int, int]] = {
+    "train": (MIN_ROOMS, MAX_ROOMS),
+    "eval": (MIN_ROOMS, MAX_ROOMS),
+    "stress": (4, 14),
+    "large": (9, 14),
+    "grid": (6, 14),
+}
 
-# Distinct entropy words per family ("trai" and "eval" in ASCII).
-_FAMILY_KEYS = {"train": 0x74726169, "eval": 0x6576616C}
+# Distinct entropy words per family (the first four letters in ASCII).
+_FAMILY_KEYS = {
+    "train": 0x74726169,
+    "eval": 0x6576616C,
+    "stress": 0x73747265,
+    "large": 0x6C617267,
+    "grid": 0x67726964,
+}
 _MIN_SIDE, _MAX_SIDE = 3.0, 5.0
 _HALL_DEPTH = (3.0, 3.6)
 _DOOR_WIDTHS = (0.8, 0.9, 1.0)
@@ -148,41 +198,66 @@ def generate_layout(
 
     Args:
         seed: a non-negative integer.
-        family: ``"train"`` or ``"eval"``; the families never share a house.
-        rooms: the number of rooms, 4 to 12; ``None`` draws it from the seed.
+        family: one of :data:`FAMILIES`; the families never share a house.
+        rooms: the number of rooms, within the family's :data:`FAMILY_ROOMS`; ``None``
+            draws it from the seed.
         kb: the knowledge base for room furnishing and validation; ``None`` loads
             :class:`wrra.kb.OmicsKB`.
 
     Returns:
         A validated layout named ``"<family>-<seed>"`` (``"-r<rooms>"`` appended when
-        ``rooms`` is given).
+        ``rooms`` is given): the first draw of the seed that validates.
 
     Raises:
         LayoutError: an unknown family, a negative seed or a room count out of range.
     """
+    kb = default_kb() if kb is None else kb
+    name = ""
+    for layout in _draws(seed, family, rooms, kb):
+        name = layout.name
+        try:
+            return layout.validate(kb)
+        except LayoutError:
+            continue  # a draw that a family's limits let through but the rules reject
+    raise LayoutError(f"{name}: no valid house found in {_ATTEMPTS} draws")  # pragma: no cover
+
+
+def draw_layout(
+    seed: int, family: str = "train", rooms: int | None = None, kb: ConceptSource | None = None
+) -> HouseLayout:
+    """The first complete draw of a seed, not validated: what :func:`generate_layout`
+    returns when that draw is valid. Use it to measure how often a family's draws are
+    valid (:func:`wrra.envs.layout_validation.validate_layout`).
+
+    Raises:
+        LayoutError: as :func:`generate_layout`.
+    """
+    kb = default_kb() if kb is None else kb
+    return next(_draws(seed, family, rooms, kb))
+
+
+def _draws(seed: int, family: str, rooms: int | None, kb: ConceptSource) -> Iterator[HouseLayout]:
+    """Up to ``_ATTEMPTS`` complete draws of one seed's generator, in order."""
     if family not in FAMILIES:
         raise LayoutError(f"family: unknown family {family!r} (families: {', '.join(FAMILIES)})")
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise LayoutError(f"seed: expected a non-negative integer, got {seed!r}")
+    low, high = FAMILY_ROOMS[family]
     if rooms is not None and (
         isinstance(rooms, bool)
         or not isinstance(rooms, int | np.integer)
-        or not MIN_ROOMS <= rooms <= MAX_ROOMS
+        or not low <= rooms <= high
     ):
-        raise LayoutError(
-            f"rooms: expected an integer from {MIN_ROOMS} to {MAX_ROOMS}, got {rooms!r}"
-        )
-    kb = default_kb() if kb is None else kb
+        raise LayoutError(f"rooms: expected an integer from {low} to {high}, got {rooms!r}")
     rng = np.random.default_rng(np.random.SeedSequence([_FAMILY_KEYS[family], int(seed)]))
-    n = int(rng.integers(MIN_ROOMS, MAX_ROOMS + 1)) if rooms is None else int(rooms)
+    n = int(rng.integers(low, high + 1)) if rooms is None else int(rooms)
     name = f"{family}-{int(seed)}" + ("" if rooms is None else f"-r{int(rooms)}")
+    draw = _DRAWS[family]
     for _ in range(_ATTEMPTS):
         try:
-            layout = _draw(rng, n, kb, name)
+            yield draw(rng, n, kb, name)
         except _Retry:
             continue
-        return layout.validate(kb)
-    raise LayoutError(f"{name}: no valid house found in {_ATTEMPTS} draws")  # pragma: no cover
 
 
 def family_layouts(
@@ -284,12 +359,13 @@ def _mergeable(a: Rect, b: Rect) -> bool:
     return a.x0 == b.x0 and a.x1 == b.x1
 
 
-def _adjacency(rects: list[Rect]) -> tuple[tuple[int, int], ...]:
+def _adjacency(rects: list[Rect], min_shared: float = _MIN_SIDE) -> tuple[tuple[int, int], ...]:
+    """The pairs of rooms whose shared wall is at least ``min_shared`` long."""
     out = []
     for i in range(len(rects)):
         for j in range(i + 1, len(rects)):
             wall = shared_wall(rects[i], rects[j])
-            if wall is not None and wall[3] - wall[2] >= _MIN_SIDE - 1e-9:
+            if wall is not None and wall[3] - wall[2] >= min_shared - 1e-9:
                 out.append((i, j))
     return tuple(out)
 
@@ -297,45 +373,54 @@ def _adjacency(rects: list[Rect]) -> tuple[tuple[int, int], ...]:
 # -- doors, classes, furniture ---------------------------------------------------
 
 
-def _door_edges(rng: np.random.Generator, plan: _Plan, hub: int | None) -> list[tuple[int, int]]:
+def _few_loops(rng: np.random.Generator, rest: list[tuple[int, int]]) -> list[tuple[int, int]]:
+    """None to three of the remaining adjacent pairs (most houses are trees)."""
+    extra = min(len(rest), int(rng.choice([0, 0, 0, 1, 1, 2, 3])))
+    if not extra:
+        return []
+    picks = rng.choice(len(rest), size=extra, replace=False)
+    return [rest[int(k)] for k in sorted(picks)]
+
+
+def _many_loops(rng: np.random.Generator, rest: list[tuple[int, int]]) -> list[tuple[int, int]]:
+    """Half to all of the remaining adjacent pairs."""
+    count = int(rng.integers(math.ceil(len(rest) / 2), len(rest) + 1))
+    picks = rng.choice(len(rest), size=count, replace=False)
+    return [rest[int(k)] for k in sorted(picks)]
+
+
+def _door_edges(
+    rng: np.random.Generator,
+    plan: _Plan,
+    hub: int | None,
+    loops: Callable[[np.random.Generator, list[tuple[int, int]]], list[tuple[int, int]]] = (
+        _few_loops
+    ),
+) -> list[tuple[int, int]]:
     """A random spanning tree of the adjacency (hub edges preferred), plus loops."""
-    n = len(plan.rects)
     weights = rng.uniform(0.0, 1.0, size=len(plan.edges))
     if hub is not None:
         weights += np.array([0.0 if hub in e else 0.6 for e in plan.edges])
-    parent = list(range(n))
-
-    def find(i: int) -> int:
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    chosen, rest = [], []
-    for k in np.argsort(weights, kind="stable"):
-        a, b = plan.edges[int(k)]
-        ra, rb = find(a), find(b)
-        if ra != rb:
-            parent[ra] = rb
-            chosen.append((a, b))
-        else:
-            rest.append((a, b))
-    if len(chosen) != n - 1:
+    graph = nx.Graph()
+    graph.add_nodes_from(range(len(plan.rects)))
+    for (a, b), w in zip(plan.edges, weights.tolist(), strict=True):
+        graph.add_edge(a, b, weight=w)
+    if not nx.is_connected(graph):
         raise _Retry
-    extra = min(len(rest), int(rng.choice([0, 0, 0, 1, 1, 2, 3])))
-    if extra:
-        rest.sort()
-        picks = rng.choice(len(rest), size=extra, replace=False)
-        chosen += [rest[int(k)] for k in sorted(picks)]
-    return sorted(chosen)
+    # Random weights make the minimum spanning tree a random spanning tree.
+    tree = {tuple(sorted(e)) for e in nx.minimum_spanning_edges(graph, data=False)}
+    chosen = [e for e in plan.edges if e in tree]
+    rest = sorted(e for e in plan.edges if e not in tree)
+    return sorted(chosen + loops(rng, rest))
 
 
-def _room_classes(rng: np.random.Generator, plan: _Plan, hub: int | None) -> list[str]:
-    free = [i for i in range(len(plan.rects)) if i != hub]
+def _room_classes(rng: np.random.Generator, plan: _Plan, halls: frozenset[int]) -> list[str]:
+    """Room classes, ``halls`` being hallways; bigger classes go to bigger rooms."""
+    free = [i for i in range(len(plan.rects)) if i not in halls]
     classes = list(_BASE_CLASSES[: len(free)])
     while len(classes) < len(free):
         cls = str(rng.choice(_EXTRA_CLASSES, p=_EXTRA_WEIGHTS))
-        if classes.count(cls) + (cls == "Hallway" and hub is not None) < _CAPS.get(cls, 99):
+        if classes.count(cls) + (cls == "Hallway") * len(halls) < _CAPS.get(cls, 99):
             classes.append(cls)
     area = {i: plan.rects[i].width * plan.rects[i].height for i in free}
     by_size = sorted(free, key=lambda i: area[i] * float(rng.uniform(0.8, 1.25)), reverse=True)
@@ -349,14 +434,18 @@ def _room_classes(rng: np.random.Generator, plan: _Plan, hub: int | None) -> lis
 
 
 def _place_doors(
-    rng: np.random.Generator, plan: _Plan, edges: list[tuple[int, int]], ids: list[str]
+    rng: np.random.Generator,
+    plan: _Plan,
+    edges: list[tuple[int, int]],
+    ids: list[str],
+    widths: tuple[float, ...] = _DOOR_WIDTHS,
 ) -> list[Door]:
     doors = []
     for k, (a, b) in enumerate(edges):
         wall = shared_wall(plan.rects[a], plan.rects[b])
         assert wall is not None
         axis, c, lo, hi = wall
-        width = float(rng.choice(_DOOR_WIDTHS))
+        width = float(rng.choice(widths))
         # Away from the wall's ends, which are the corners that furniture can use.
         margin = max(width / 2 + DOOR_WALL_MARGIN, min(1.0, (hi - lo) / 2))
         along = round(float(rng.uniform(lo + margin, hi - margin)) / 0.05) * 0.05
@@ -433,6 +522,7 @@ def _furnish(
 
 
 def _draw(rng: np.random.Generator, n: int, kb: ConceptSource, name: str) -> HouseLayout:
+    """A ``train`` or ``eval`` house: a hallway hub or a merged grid."""
     use_hub = rng.random() < 0.5
     plan = _hub_plan(rng, n) if use_hub else _grid_plan(rng, n)
     if len(plan.rects) != n:
@@ -443,18 +533,34 @@ def _draw(rng: np.random.Generator, n: int, kb: ConceptSource, name: str) -> Hou
         best = max(degree)
         tied = [i for i in range(n) if degree[i] == best]
         hub = tied[int(rng.integers(len(tied)))]
-    classes = _room_classes(rng, plan, hub)
+    halls = frozenset() if hub is None else frozenset({hub})
+    return _house(rng, plan, halls, kb, name, lambda: _door_edges(rng, plan, hub))
+
+
+def _house(
+    rng: np.random.Generator,
+    plan: _Plan,
+    halls: frozenset[int],
+    kb: ConceptSource,
+    name: str,
+    door_edges: Callable[[], list[tuple[int, int]]],
+    door_widths: tuple[float, ...] = _DOOR_WIDTHS,
+    furnish: Callable[..., list[HouseObject]] | None = None,
+) -> HouseLayout:
+    """Classes, doors, furniture, target and start for a plan, drawn in that order."""
+    n = len(plan.rects)
+    classes = _room_classes(rng, plan, halls)
     counts: dict[str, int] = {}
     ids = []
     for cls in classes:
         counts[cls] = counts.get(cls, 0) + 1
         ids.append(f"{cls.lower()}{counts[cls]}")
-    edges = _door_edges(rng, plan, hub)
-    doors = _place_doors(rng, plan, edges, ids)
+    edges = door_edges()
+    doors = _place_doors(rng, plan, edges, ids, door_widths)
     rooms = [Room(ids[i], classes[i], plan.rects[i]) for i in range(n)]
     objects: list[HouseObject] = []
     for room in rooms:
-        objects += _furnish(rng, room, doors, kb)
+        objects += (furnish or _furnish)(rng, room, doors, kb)
     present = [t for t in _TARGETS if t in classes]
     weights = np.array([_TARGET_WEIGHTS[_TARGETS.index(t)] for t in present])
     target = str(present[int(rng.choice(len(present), p=weights / weights.sum()))])
@@ -464,3 +570,197 @@ def _draw(rng: np.random.Generator, n: int, kb: ConceptSource, name: str) -> Hou
     cx, cy = start_room.rect.center
     start = Start(start_room.id, (round(cx, 3), round(cy, 3), theta))
     return HouseLayout(name, tuple(rooms), tuple(doors), tuple(objects), start, target)
+
+
+# -- the held-out families ------------------------------------------------------------
+
+# Stress: rooms and corridors from 1 m wide, rooms up to 12 m long.
+_STRESS_SIDE = 1.0
+_STRESS_WIDTH = (1.0, 3.0)
+_STRESS_LENGTH = (1.0, 12.0)
+_STRESS_CORRIDOR = (1.0, 2.0)
+# Space kept free across a room, wall face to wall face: a door's worth, and 2 cm.
+_STRESS_PASSAGE = MIN_DOOR_WIDTH + 0.02
+# Free disc around the start (a room's centre): the robot plus its clearance.
+_STRESS_CENTRE = ROBOT_RADIUS + PASSAGE_CLEARANCE + 0.02
+_STRESS_OBJECTS = 6
+# Large: hallways narrower than the rooms.
+_LARGE_HALL_DEPTH = (2.0, 3.0)
+
+
+def _stress_side(rng: np.random.Generator, low: float, high: float, p_low: float) -> float:
+    """``low`` with probability ``p_low``, else uniform in ``[low, high]`` (0.1 m steps)."""
+    if rng.random() < p_low:
+        return low
+    return round(float(rng.uniform(low, high)), 1)
+
+
+def _stress_split(rng: np.random.Generator, total: float, count: int) -> list[float]:
+    """``count`` widths of at least 1 m that sum to ``total``."""
+    spare = total - _STRESS_SIDE * count
+    if spare < 0:
+        raise _Retry
+    shares = rng.dirichlet(np.ones(count)) * spare
+    widths = [round(_STRESS_SIDE + float(v), 1) for v in shares[:-1]]
+    widths.append(round(total - sum(widths), 3))
+    if widths[-1] < _STRESS_SIDE:
+        raise _Retry
+    return widths
+
+
+def _stress_plan(rng: np.random.Generator, n: int) -> _Plan:
+    """A corridor (room 0) with narrow, long rooms on one or both sides."""
+    side = n - 1
+    top = side if side <= 5 and rng.random() < 0.3 else math.ceil(side / 2)
+    bottom = side - top
+    xs_top = _cumulative([_stress_side(rng, *_STRESS_WIDTH, 0.35) for _ in range(top)])
+    length = xs_top[-1]
+    xs_bottom = _cumulative(_stress_split(rng, length, bottom)) if bottom else []
+    if xs_bottom:
+        xs_bottom[-1] = length
+    corridor = _stress_side(rng, *_STRESS_CORRIDOR, 0.5)
+    bottom_depths = [_stress_side(rng, *_STRESS_LENGTH, 0.2) for _ in range(bottom)]
+    base = max(bottom_depths, default=0.0)
+    y0, y1 = base, round(base + corridor, 3)
+    rects = [Rect(0.0, y0, length, y1)]
+    for i in range(top):
+        depth = _stress_side(rng, *_STRESS_LENGTH, 0.2)
+        rects.append(Rect(xs_top[i], y1, xs_top[i + 1], round(y1 + depth, 3)))
+    for j, depth in enumerate(bottom_depths):
+        rects.append(Rect(xs_bottom[j], round(y0 - depth, 3), xs_bottom[j + 1], y0))
+    return _Plan(tuple(rects), 0, _adjacency(rects, min_shared=_STRESS_SIDE))
+
+
+def _draw_stress(rng: np.random.Generator, n: int, kb: ConceptSource, name: str) -> HouseLayout:
+    plan = _stress_plan(rng, n)
+    return _house(
+        rng,
+        plan,
+        frozenset({0}),
+        kb,
+        name,
+        lambda: _door_edges(rng, plan, 0),
+        door_widths=(MIN_DOOR_WIDTH,),
+        furnish=_furnish_to_the_limits,
+    )
+
+
+def _furnish_to_the_limits(
+    rng: np.random.Generator, room: Room, doors: list[Door], kb: ConceptSource
+) -> list[HouseObject]:
+    """Objects along the walls, as deep as the passage across the room allows, as
+    close to door centres and to the room's centre as the rules allow."""
+    candidates = list(dict.fromkeys(kb.typical_objects(room.room_class)))[:_CANDIDATES]
+    if not candidates:
+        raise _Retry
+    rect = room.rect
+    count = min(_STRESS_OBJECTS, 1 + int(rng.integers(0, 2 + int(rect.width * rect.height // 4))))
+    # Across each wall: the inner extent of the room perpendicular to it.
+    across = {0: rect.height, 2: rect.height, 1: rect.width, 3: rect.width}
+    depth_used = {0: 0.0, 1: 0.0, 2: 0.0, 3: 0.0}
+    door_points = [d.position for d in doors if room.id in d.rooms]
+    centre = rect.center
+    placed: list[HouseObject] = []
+    for _ in range(8 * count):
+        if len(placed) >= count:
+            break
+        cls = candidates[int(rng.integers(len(candidates)))]
+        side = int(rng.integers(4))
+        w, d = _FOOTPRINTS.get(cls, _DEFAULT_FOOTPRINT)
+        limit = across[side] - WALL_THICKNESS - 2 * _GAP - _STRESS_PASSAGE
+        limit -= depth_used[(side + 2) % 4]
+        d = min(d, round(limit, 2))
+        if d < 0.1:
+            continue
+        pose, fp, fits = _footprint_at(rect, side, float(rng.random()), (w, d))
+        if not fits:
+            continue
+        obj = HouseObject(f"{room.id}_{len(placed) + 1}", cls, room.id, pose, fp)
+        poly = obj.corners()
+        if point_polygon_distance(*centre, poly) < _STRESS_CENTRE:
+            continue
+        if any(point_polygon_distance(x, y, poly) < DOOR_CLEARANCE + 0.01 for x, y in door_points):
+            continue
+        grown = HouseObject("", cls, room.id, pose, (fp[0] + 2 * _GAP, fp[1] + 2 * _GAP))
+        if any(polygons_overlap(grown.corners(), other.corners()) for other in placed):
+            continue
+        placed.append(obj)
+        depth_used[side] = max(depth_used[side], d)
+    return placed
+
+
+def _large_plan(rng: np.random.Generator, n: int) -> _Plan:
+    """Two parallel hallways (rooms 0 and 1) with rows of rooms below, between and
+    above them; each hallway borders six rooms or more."""
+    side = n - 2
+    splits = [
+        (b, m, side - b - m)
+        for m in range(3, side)
+        for b in range(1, side - m)
+        if b + m >= 6 and side - b >= 6 and side - b - m >= 1
+    ]
+    if not splits:
+        raise _Retry
+    b, m, t = splits[int(rng.integers(len(splits)))]
+    xs_mid = _cumulative(_sizes(rng, m))
+    length = xs_mid[-1]
+    xs_bottom, xs_top = _cumulative(_split(rng, length, b)), _cumulative(_split(rng, length, t))
+    xs_bottom[-1] = xs_top[-1] = length
+    hall1, hall2 = (round(float(rng.uniform(*_LARGE_HALL_DEPTH)), 1) for _ in range(2))
+    bottom_depths = _sizes(rng, b)
+    mid_depth = _sizes(rng, 1)[0]
+    y0 = max(bottom_depths)
+    y1 = round(y0 + hall1, 3)
+    y2 = round(y1 + mid_depth, 3)
+    y3 = round(y2 + hall2, 3)
+    rects = [Rect(0.0, y0, length, y1), Rect(0.0, y2, length, y3)]
+    for j, depth in enumerate(bottom_depths):
+        rects.append(Rect(xs_bottom[j], round(y0 - depth, 3), xs_bottom[j + 1], y0))
+    for i in range(m):
+        rects.append(Rect(xs_mid[i], y1, xs_mid[i + 1], y2))
+    for k, depth in enumerate(_sizes(rng, t)):
+        rects.append(Rect(xs_top[k], y3, xs_top[k + 1], round(y3 + depth, 3)))
+    return _Plan(tuple(rects), 0, _adjacency(rects))
+
+
+def _draw_large(rng: np.random.Generator, n: int, kb: ConceptSource, name: str) -> HouseLayout:
+    plan = _large_plan(rng, n)
+
+    def edges() -> list[tuple[int, int]]:
+        # Every room opens onto each hallway it borders; a few rooms onto a neighbour.
+        onto_halls = [e for e in plan.edges if e[0] in (0, 1)]
+        between = [e for e in plan.edges if e[0] not in (0, 1)]
+        return sorted(onto_halls + _few_loops(rng, between))
+
+    return _house(rng, plan, frozenset({0, 1}), kb, name, edges)
+
+
+def _lattice_plan(rng: np.random.Generator, n: int) -> _Plan:
+    """Rooms in 2 to 4 rows of up to two more columns; up to half of the last row left
+    out to make ``n``; turned a quarter at random."""
+    shapes = [(r, c) for r in range(2, 5) for c in range(r, r + 3) if 0 <= r * c - n <= c // 2]
+    if not shapes:
+        raise _Retry
+    rows, cols = shapes[int(rng.integers(len(shapes)))]
+    xs, ys = _cumulative(_sizes(rng, cols)), _cumulative(_sizes(rng, rows))
+    cells = [(r, c) for r in range(rows) for c in range(cols)][:n]
+    rects = [Rect(xs[c], ys[r], xs[c + 1], ys[r + 1]) for r, c in cells]
+    if rng.random() < 0.5:
+        rects = sorted((Rect(q.y0, q.x0, q.y1, q.x1) for q in rects), key=lambda q: (q.y0, q.x0))
+    return _Plan(tuple(rects), None, _adjacency(rects))
+
+
+def _draw_grid(rng: np.random.Generator, n: int, kb: ConceptSource, name: str) -> HouseLayout:
+    plan = _lattice_plan(rng, n)
+    return _house(
+        rng, plan, frozenset(), kb, name, lambda: _door_edges(rng, plan, None, _many_loops)
+    )
+
+
+_DRAWS: dict[str, Callable[[np.random.Generator, int, ConceptSource, str], HouseLayout]] = {
+    "train": _draw,
+    "eval": _draw,
+    "stress": _draw_stress,
+    "large": _draw_large,
+    "grid": _draw_grid,
+}

@@ -20,7 +20,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wrra.envs.layout import HouseLayout, Rect
+from wrra.angles import wrap_angle
+from wrra.envs.layout_types import HouseLayout, Rect
+from wrra.envs.planar import door_normal
 
 __all__ = [
     "Boxes",
@@ -28,6 +30,7 @@ __all__ = [
     "RoomView",
     "StaticGeometry",
     "hit_times",
+    "point_box_distance",
     "static_geometry",
     "wrap_angle",
 ]
@@ -38,11 +41,6 @@ _POINTS_PER_OBJECT = 5
 #: Object sample points sit this far inside the footprint so a neighbouring box that
 #: merely touches the object does not hide the whole side.
 _POINT_INSET_M = 0.02
-
-
-def wrap_angle(a: float) -> float:
-    """``a`` wrapped into ``[-pi, pi)``."""
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
 @dataclass(frozen=True, slots=True)
@@ -372,38 +370,15 @@ def _footprint_points(
     return [(x + c * u * hw - s * v * hd, y + s * u * hw + c * v * hd) for u, v in local]
 
 
-def _shared_wall(a: Rect, b: Rect) -> tuple[str, float] | None:
-    for ca in (a.x0, a.x1):
-        for cb in (b.x0, b.x1):
-            if abs(ca - cb) < 1e-6 and min(a.y1, b.y1) > max(a.y0, b.y0):
-                return ("x", ca)
-    for ca in (a.y0, a.y1):
-        for cb in (b.y0, b.y1):
-            if abs(ca - cb) < 1e-6 and min(a.x1, b.x1) > max(a.x0, b.x0):
-                return ("y", ca)
-    return None
-
-
 def _door_geometry(layout: HouseLayout, door_id: str) -> DoorGeometry:
-    door = next(d for d in layout.doors if d.id == door_id)
-    rects = {r.id: r.rect for r in layout.rooms}
+    door = layout.door(door_id)
     a, b = door.rooms
-    wall = _shared_wall(rects[a], rects[b])
-    if wall is None:
-        from wrra.errors import LayoutError
-
-        raise LayoutError(f"door {door_id!r}: rooms {a!r} and {b!r} share no wall")
-    axis, coord = wall
-    normals = []
-    for rid in (a, b):
-        cx, cy = rects[rid].center
-        if axis == "x":
-            normals.append((1.0, 0.0) if cx > coord else (-1.0, 0.0))
-        else:
-            normals.append((0.0, 1.0) if cy > coord else (0.0, -1.0))
+    wall = layout.door_wall(door_id)
+    axis, coord = wall[0], wall[1]
+    normals = (door_normal(layout.room(a).rect, wall), door_normal(layout.room(b).rect, wall))
     px, py = door.position
     center = (coord, py) if axis == "x" else (px, coord)
-    return DoorGeometry(door.id, (a, b), center, door.width, axis, (normals[0], normals[1]))
+    return DoorGeometry(door.id, (a, b), center, door.width, axis, normals)
 
 
 def _wall_segments(layout: HouseLayout, radius: float) -> np.ndarray:

@@ -11,13 +11,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
-from wrra.envs.layout import DOOR_FRONT_DISTANCE, PASS_DISTANCE, HouseLayout
+import networkx as nx
+
+from wrra.envs.dimensions import DOOR_FRONT_DISTANCE, PASS_DISTANCE
+from wrra.envs.door_graph import door_graph
+from wrra.envs.layout_types import HouseLayout
 from wrra.errors import LayoutError
-
-if TYPE_CHECKING:
-    import networkx as nx
 
 __all__ = ["OracleRoute", "door_graph", "oracle_route"]
 
@@ -43,26 +43,6 @@ class OracleRoute:
     waypoints: tuple[Point, ...]
 
 
-def door_graph(layout: HouseLayout) -> nx.Graph:
-    """The rooms as nodes and one edge per door.
-
-    Nodes carry ``room_class``; edges carry ``door`` (its id) and ``weight``, the
-    distance in metres from one room's centre to the door's centre and on to the
-    other room's centre.
-    """
-    import networkx as nx
-
-    graph = nx.Graph()
-    for r in layout.rooms:
-        graph.add_node(r.id, room_class=r.room_class)
-    for d in layout.doors:
-        a, b = d.rooms
-        ca, cb = layout.room(a).rect.center, layout.room(b).rect.center
-        weight = math.dist(ca, d.position) + math.dist(d.position, cb)
-        graph.add_edge(a, b, door=d.id, weight=weight)
-    return graph
-
-
 def oracle_route(layout: HouseLayout, target: str | None = None) -> OracleRoute:
     """The shortest route from the start pose into the nearest room of class ``target``.
 
@@ -73,8 +53,6 @@ def oracle_route(layout: HouseLayout, target: str | None = None) -> OracleRoute:
     Raises:
         LayoutError: no room of the target class, or none reachable.
     """
-    import networkx as nx
-
     target = layout.target if target is None else target
     goals = {r.id for r in layout.rooms_of_class(target)}
     if not goals:

@@ -38,6 +38,11 @@ def _load_cached(name: str) -> HouseLayout:
     return HouseLayout.from_json(preset_path(name))
 
 
+@functools.lru_cache(maxsize=256)
+def _validated(layout: HouseLayout) -> HouseLayout:
+    return layout.validate()
+
+
 def load_preset(name: str, kb: ConceptSource | None = None) -> HouseLayout:
     """Load and validate a preset by name (cached when ``kb`` is the default KB).
 
@@ -54,15 +59,21 @@ def load_layout(
 ) -> HouseLayout:
     """A layout from a preset name, a JSON file path or a :class:`HouseLayout`.
 
-    A ``HouseLayout`` is returned as it is; a name in :data:`PRESETS` loads that
-    preset; anything else is read as a JSON file.
+    A ``HouseLayout`` is validated (once per distinct value with the default KB) and
+    returned; a name in :data:`PRESETS` loads that preset; anything else is read as a
+    JSON file.
 
     Raises:
         LayoutError: ``spec`` is neither a preset name nor a readable layout file,
             or the layout is invalid.
     """
     if isinstance(spec, HouseLayout):
-        return spec
+        if kb is not None:
+            return spec.validate(kb)
+        try:
+            return _validated(spec)
+        except TypeError:  # a layout built with lists inside cannot be a cache key
+            return spec.validate()
     if isinstance(spec, str) and spec in PRESETS:
         return load_preset(spec, kb=kb)
     if isinstance(spec, str | os.PathLike):
