@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -66,11 +67,11 @@ class _Reader:
     def fields(self, value: object, path: str, required: Sequence[str]) -> Mapping[str, Any]:
         if not isinstance(value, Mapping):
             raise self.fail(path, f"expected an object, got {_type_name(value)}")
-        bad = False
         for key in value:
             if key not in required:
+                # Recorded, and reading goes on: the known fields may hold more faults.
                 self.fail(_join(path, str(key)), f"unknown field (expected {', '.join(required)})")
-                bad = True
+        bad = False
         for key in required:
             if key not in value:
                 self.fail(_join(path, key), "missing field")
@@ -184,6 +185,8 @@ class _Reader:
             lambda: self.section(top["doors"], "doors", self.door),
             lambda: self.section(top["objects"], "objects", self.obj),
         )
+        if self.faults:  # unknown fields only
+            raise _Bad()
         return HouseLayout(name, rooms, doors, objects, start, target)
 
     @staticmethod
@@ -298,5 +301,11 @@ def _type_name(value: object) -> str:
     )
 
 
+_FIELD = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+
+
 def _join(path: str, key: str) -> str:
+    """``path.key``, or ``path["key"]`` for a key that is not a plain name."""
+    if not _FIELD.fullmatch(key):
+        return f"{path}[{json.dumps(key)}]"
     return key if path == "$" else f"{path}.{key}"

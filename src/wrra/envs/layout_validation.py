@@ -84,9 +84,13 @@ def validate_layout(layout: HouseLayout, kb: ConceptSource | None = None) -> Hou
     Raises:
         LayoutError: listing every fault found, each starting with its JSON path.
     """
-    faults = _size_faults(layout) or _number_faults(layout)
+    faults = _size_faults(layout)
     if not faults:
-        faults = _rule_faults(layout, default_kb() if kb is None else kb)
+        numbers = _number_faults(layout)
+        if numbers:  # geometry on such numbers means nothing; ids still do
+            faults = sorted(numbers + _all_id_faults(layout), key=_section_order)
+        else:
+            faults = _rule_faults(layout, default_kb() if kb is None else kb)
     if faults:
         raise LayoutError.of(faults)
     return layout
@@ -98,7 +102,7 @@ def id_fault(ident: object) -> str | None:
     >>> id_fault("d1") is None
     True
     >>> id_fault("d-1")
-    "'d-1' is not a name of letters, digits and '_' (e.g. 'd1')"
+    "'d-1' is not a name of ASCII letters, digits and '_' (e.g. 'd1')"
     >>> id_fault("Kitchen")
     "'Kitchen' starts with an upper-case letter, which makes it a variable"
     """
@@ -107,7 +111,7 @@ def id_fault(ident: object) -> str | None:
     try:
         Atom("id", (ident,))  # the vocabulary's own syntax for an argument
     except ValueError:
-        return f"{ident!r} is not a name of letters, digits and '_' (e.g. 'd1')"
+        return f"{ident!r} is not a name of ASCII letters, digits and '_' (e.g. 'd1')"
     if is_variable(ident):
         return f"{ident!r} starts with an upper-case letter, which makes it a variable"
     return None
@@ -211,10 +215,22 @@ def _fmt(*values: float) -> str:
     return "(" + ", ".join(f"{v:g}" for v in values) + ")"
 
 
-def _rule_faults(layout: HouseLayout, kb: ConceptSource) -> list[str]:
+def _all_id_faults(layout: HouseLayout) -> list[str]:
     faults = _id_faults([r.id for r in layout.rooms], "room", "rooms")
     faults += _id_faults([d.id for d in layout.doors], "door", "doors")
-    faults += _id_faults([o.id for o in layout.objects], "object", "objects")
+    return faults + _id_faults([o.id for o in layout.objects], "object", "objects")
+
+
+def _section_order(fault: str) -> int:
+    """Faults listed section by section, as the JSON form orders them."""
+    for k, section in enumerate(("rooms", "doors", "objects", "start")):
+        if fault.startswith(section):
+            return k
+    return 4
+
+
+def _rule_faults(layout: HouseLayout, kb: ConceptSource) -> list[str]:
+    faults = _all_id_faults(layout)
     index: dict[str, int] = {}
     for i, r in enumerate(layout.rooms):
         index.setdefault(r.id, i)
