@@ -9,7 +9,14 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from wrra.envs.config import WorldConfig
-from wrra.envs.dimensions import MIN_DOOR_WIDTH, PASSAGE_CLEARANCE, ROBOT_RADIUS, WALL_THICKNESS
+from wrra.envs.dimensions import (
+    DOOR_FRONT_DISTANCE,
+    MIN_DOOR_WIDTH,
+    PASS_DISTANCE,
+    PASSAGE_CLEARANCE,
+    ROBOT_RADIUS,
+    WALL_THICKNESS,
+)
 from wrra.envs.geometry import static_geometry
 from wrra.envs.layout import Rect
 from wrra.envs.planar import door_normal, footprint_corners, polygons_overlap, shared_wall
@@ -67,4 +74,7 @@ def test_world_defaults_are_the_shared_dimensions():
     config = WorldConfig()
     assert config.robot_radius_m == ROBOT_RADIUS
     assert config.wall_thickness_m == WALL_THICKNESS
+    assert config.door_front_m == DOOR_FRONT_DISTANCE
+    assert config.pass_depth_m == PASS_DISTANCE
+    assert config.clearance_m == PASSAGE_CLEARANCE
     assert pytest.approx(2 * (config.robot_radius_m + PASSAGE_CLEARANCE)) == MIN_DOOR_WIDTH

@@ -24,7 +24,13 @@ from collections.abc import Mapping
 from dataclasses import dataclass, fields
 from typing import Any
 
-from wrra.envs.dimensions import ROBOT_RADIUS, WALL_THICKNESS
+from wrra.envs.dimensions import (
+    DOOR_FRONT_DISTANCE,
+    PASS_DISTANCE,
+    PASSAGE_CLEARANCE,
+    ROBOT_RADIUS,
+    WALL_THICKNESS,
+)
 from wrra.errors import ConfigError
 
 __all__ = ["WorldConfig"]
@@ -132,9 +138,9 @@ class WorldConfig:
     """Standard deviation in radians of the odometer heading."""
 
     # -- behaviors (HLC) and control (LLC) -------------------------------------
-    door_front_m: float = 0.7
+    door_front_m: float = DOOR_FRONT_DISTANCE
     """Distance in metres of a door's front point from its centre, into the room."""
-    pass_depth_m: float = 0.9
+    pass_depth_m: float = PASS_DISTANCE
     """Distance in metres beyond the door centre where passing a door ends."""
     at_door_distance_m: float = 0.25
     """The robot is at a door when its centre is this close (metres) to the front."""
@@ -142,7 +148,7 @@ class WorldConfig:
     """... and its heading is within this angle (radians) of facing the door centre."""
     large_room_m: float = 4.0
     """exploration() also visits the centre of rooms with a side longer than this (m)."""
-    clearance_m: float = 0.05
+    clearance_m: float = PASSAGE_CLEARANCE
     """Margin in metres the planner keeps between the robot's disc and obstacles."""
     goal_tolerance_m: float = 0.05
     """A drive ends when the robot's centre is this close (metres) to its goal."""

@@ -1,8 +1,9 @@
 """The robot's and the house's fixed dimensions, in metres: one home for every reader.
 
-Layout validation, the world's defaults (:class:`wrra.envs.config.WorldConfig`), the
-generator and the oracle read these values from here. The module imports no physics,
-so every layer may use it.
+Layout validation, the generator, the oracle and the world's defaults
+(:class:`wrra.envs.config.WorldConfig`: robot radius, wall thickness, door front and
+pass distances, planner clearance) read these values from here. The module imports no
+physics, so every layer may use it.
 
 The robot is a disc of :data:`ROBOT_RADIUS`; it needs :data:`PASSAGE_CLEARANCE` free on
 each side to pass a gap, so the narrowest door it can use is :data:`MIN_DOOR_WIDTH`
@@ -35,7 +36,8 @@ __all__ = [
 
 #: The robot is a disc of this radius.
 ROBOT_RADIUS = 0.25
-#: Free space the robot needs on each side of its disc to pass a gap.
+#: Free space the robot needs on each side of its disc to pass a gap; the planner
+#: keeps this margin between the disc and obstacles.
 PASSAGE_CLEARANCE = 0.05
 #: The narrowest door gap the robot can pass: its diameter plus the clearance each side.
 MIN_DOOR_WIDTH = 2 * (ROBOT_RADIUS + PASSAGE_CLEARANCE)
