@@ -104,15 +104,17 @@ def test_stress_houses_are_narrow_long_with_the_narrowest_doors(kb):
     assert tight >= 3
 
 
-def test_most_stress_draws_validate(kb):
+@pytest.mark.parametrize("family", HELD_OUT_FAMILIES)
+def test_most_first_draws_validate(kb, family):
+    # `wrra layout survey --family stress --houses 1000` measures the rate on more seeds.
     valid = 0
     for seed in range(60):
         try:
-            draw_layout(seed, "stress", kb=kb).validate(kb)
+            draw_layout(seed, family, kb=kb).validate(kb)
             valid += 1
         except LayoutError as exc:
             assert all(f.startswith("rooms[") for f in exc.faults), exc.faults
-    assert valid >= 0.9 * 60
+    assert valid >= 0.95 * 60
 
 
 def test_large_houses_have_two_hallways_with_six_doors_or_more(kb):

@@ -209,6 +209,8 @@ def two_hallway_plan(rng: np.random.Generator, n: int) -> FloorPlan:
     b, m, t = splits[int(rng.integers(len(splits)))]
     xs_mid = cumulative(sizes(rng, m))
     length = xs_mid[-1]
+    if length < _MIN_SIDE * max(b, t):
+        raise RetryDraw
     xs_bottom, xs_top = cumulative(split(rng, length, b)), cumulative(split(rng, length, t))
     xs_bottom[-1] = xs_top[-1] = length
     hall1, hall2 = (round(float(rng.uniform(*_LARGE_HALL_DEPTH)), 1) for _ in range(2))

@@ -69,16 +69,24 @@ def _room_fault(layout, room: Room, objects, doors, with_start: bool) -> str | N
     xs = x0 + (np.arange(nx_) + 0.5) * (x1 - x0) / nx_
     ys = y0 + (np.arange(ny_) + 0.5) * (y1 - y0) / ny_
     gx, gy = np.meshgrid(xs, ys, indexing="xy")  # (ny, nx)
-    px, py = gx.ravel(), gy.ravel()
-    walls = np.minimum.reduce([px - x0, x1 - px, py - y0, y1 - py])
-    boxes = np.array(
-        [(o.pose[0], o.pose[1], o.footprint[0] / 2, o.footprint[1] / 2, o.pose[2]) for o in objects]
-    )
-    to_objects = point_box_distance(px, py, boxes)  # (N, O)
-    clearance = np.minimum(walls, to_objects.min(axis=1))
-    passable = (clearance >= _NEED - cell / 2.0).reshape(ny_, nx_)
+    clearance = np.minimum.reduce([gx - x0, x1 - gx, gy - y0, y1 - gy])
+    # Exact distances to each object, computed only near it: farther cells are clear of it.
+    reach = _NEED + 2 * cell
+    near_objects = []  # per object: its window of cells and their distances to it
+    for o in objects:
+        corners = np.array(o.corners())
+        lo, hi = corners.min(axis=0) - reach, corners.max(axis=0) + reach
+        cols = slice(*np.searchsorted(xs, (lo[0], hi[0])))
+        rows = slice(*np.searchsorted(ys, (lo[1], hi[1])))
+        box = np.array([(o.pose[0], o.pose[1], o.footprint[0] / 2, o.footprint[1] / 2, o.pose[2])])
+        wx, wy = gx[rows, cols], gy[rows, cols]
+        dist = point_box_distance(wx.ravel(), wy.ravel(), box)[:, 0].reshape(wx.shape)
+        clearance[rows, cols] = np.minimum(clearance[rows, cols], dist)
+        near_objects.append((rows, cols, dist))
+    passable = clearance >= _NEED - cell / 2.0
     labels, _ = ndimage.label(passable)
     flat = labels.ravel()
+    px, py = gx.ravel(), gy.ravel()
 
     graph = nx.Graph()
     places: list[str] = []
@@ -110,9 +118,9 @@ def _room_fault(layout, room: Room, objects, doors, with_start: bool) -> str | N
     part_of = {k: i for i, c in enumerate(parts) for k in c if not isinstance(k, str)}
     # A blocking object borders passable space of two cut-off parts.
     blockers = []
-    for k, o in enumerate(objects):
-        rim = (to_objects[:, k] <= _NEED + 2 * cell) & (flat > 0)
-        if len({part_of.get(int(lab)) for lab in np.unique(flat[rim])} - {None}) >= 2:
+    for o, (rows, cols, dist) in zip(objects, near_objects, strict=True):
+        rim = labels[rows, cols][(dist <= reach) & (labels[rows, cols] > 0)]
+        if len({part_of.get(int(lab)) for lab in np.unique(rim)} - {None}) >= 2:
             blockers.append(o.id)
     named = [
         " and ".join(sorted((p for p in c if isinstance(p, str)), key=places.index)) for c in parts
