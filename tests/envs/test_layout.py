@@ -98,6 +98,10 @@ def test_save_writes_atomically_and_reloads(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["row.json"]  # no temporary left
     with pytest.raises(OSError):
         layout.save(tmp_path / "missing" / "row.json")
+    (tmp_path / "folder").mkdir()
+    with pytest.raises(OSError, match="not a regular file"):
+        layout.save(tmp_path / "folder")
+    (tmp_path / "folder").rmdir()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["row.json"]
 
 
@@ -381,3 +385,38 @@ def test_cli_validate_and_generate(tmp_path, capsys):
     assert main(["layout", "validate", str(bad)]) == 2
     assert "doors[1].rooms[1]: no room 'r9'" in capsys.readouterr().err
     assert main(["layout", "generate", "--seed", "1", "--rooms", "30", "--out", str(out)]) == 2
+
+
+def test_cli_survey_counts_the_valid_draws_and_lists_the_rejected(capsys, monkeypatch):
+    from wrra.commands import layout as command
+    from wrra.envs.generator import draw_layout
+
+    rejected = {"stress-1"}
+    real_validate = HouseLayout.validate
+
+    def validate(self, kb=None):  # reject one house to see it listed
+        if self.name in rejected:
+            raise LayoutError.of(["rooms[2]: closed", "doors[0].width: narrow"])
+        return real_validate(self, kb)
+
+    monkeypatch.setattr(HouseLayout, "validate", validate)
+    assert main(["layout", "survey", "--family", "stress", "--houses", "3"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out == [
+        "rejected stress-1: rooms[2]: closed; doors[0].width: narrow",
+        "stress: 2 of 3 draws valid (66.7%)",
+    ]
+    assert command.draw_layout is draw_layout
+
+
+def test_cli_generate_writes_held_out_families_and_refuses_odd_targets(tmp_path, capsys):
+    out = tmp_path / "grid.json"
+    assert main(["layout", "generate", "--seed", "2", "--family", "grid", "--out", str(out)]) == 0
+    assert HouseLayout.from_json(out).name == "grid-2"
+    for target, why in (
+        (tmp_path, "not a regular file"),
+        (tmp_path / "no" / "x.json", "no folder"),
+    ):
+        assert main(["layout", "generate", "--seed", "2", "--out", str(target)]) == 2
+        assert why in capsys.readouterr().err
+    assert tmp_path.is_dir() and sorted(p.name for p in tmp_path.iterdir()) == ["grid.json"]

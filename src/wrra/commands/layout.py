@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from wrra.commands._checks import non_negative_int, positive_int
 from wrra.envs.generator import FAMILIES, draw_layout, generate_layout
@@ -53,6 +54,12 @@ def run(args: argparse.Namespace) -> int:
         return _validate(args.file)
     if args.action == "survey":
         return _survey(args.family, args.houses, args.start)
+    out = Path(args.out)
+    # The file is replaced by a rename, which would also replace a device or a folder.
+    if out.exists() and not out.is_file():
+        raise CommandError(f"{out}: not a regular file")
+    if not out.parent.is_dir():
+        raise CommandError(f"{out}: no folder {str(out.parent)!r}")
     try:
         layout = generate_layout(args.seed, family=args.family, rooms=args.rooms)
     except LayoutError as exc:

@@ -291,7 +291,14 @@ def layout_to_text(layout: HouseLayout) -> str:
 
 
 def save_layout(layout: HouseLayout, path: str | os.PathLike[str]) -> Path:
-    """Write the JSON text to ``path`` atomically (a temporary file, then a rename)."""
+    """Write the JSON text to ``path`` atomically (a temporary file, then a rename).
+
+    Raises:
+        OSError: the folder is missing or unwritable, or ``path`` exists and is not a
+            regular file (a rename would replace a device such as ``/dev/null``).
+    """
+    if Path(path).exists() and not Path(path).is_file():
+        raise FileExistsError(f"{path}: exists and is not a regular file")
     return atomic_write_text(path, layout_to_text(layout))
 
 
