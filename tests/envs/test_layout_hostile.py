@@ -176,6 +176,8 @@ def test_house_env_validates_a_layout_built_in_python():
     with pytest.raises(LayoutError, match=r"^doors\[0\]\.width"):
         load_layout(narrow)
     assert load_layout(layout) is layout
+    equal = dataclasses.replace(layout)
+    assert load_layout(equal) is equal  # validated from the cache, returned as given
 
 
 def test_layout_error_survives_pickling():

@@ -39,8 +39,8 @@ def _load_cached(name: str) -> HouseLayout:
 
 
 @functools.lru_cache(maxsize=256)
-def _validated(layout: HouseLayout) -> HouseLayout:
-    return layout.validate()
+def _validated(layout: HouseLayout) -> None:
+    layout.validate()
 
 
 def load_preset(name: str, kb: ConceptSource | None = None) -> HouseLayout:
@@ -71,9 +71,10 @@ def load_layout(
         if kb is not None:
             return spec.validate(kb)
         try:
-            return _validated(spec)
+            _validated(spec)
         except TypeError:  # a layout built with lists inside cannot be a cache key
-            return spec.validate()
+            spec.validate()
+        return spec  # the caller's own value, not an equal one from the cache
     if isinstance(spec, str) and spec in PRESETS:
         return load_preset(spec, kb=kb)
     if isinstance(spec, str | os.PathLike):
