@@ -49,3 +49,12 @@ def test_markdown_table_escapes_and_checks_width() -> None:
     assert table.splitlines() == ["| x | y |", "|---|---|", "| a\\|b | 2 |"]
     with pytest.raises(ValueError, match="2 cells"):
         markdown_table(["x", "y", "z"], [[1, 2]])
+
+
+def test_atomic_write_refuses_to_replace_what_is_not_a_regular_file(tmp_path) -> None:
+    folder = tmp_path / "folder"
+    folder.mkdir()
+    with pytest.raises(FileExistsError, match="not a regular file"):
+        atomic_write_text(folder, "x")
+    assert folder.is_dir()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["folder"]

@@ -20,11 +20,17 @@ def umask_mode(base: int = 0o666) -> int:
 def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     """Write ``data`` to ``path`` through a temporary file in the same folder and a rename.
 
+    A ``path`` that exists but is not a regular file (a folder, a device) is refused with
+    ``FileExistsError`` before anything is written.
+
     The new file gets the mode a plain ``open(path, "w")`` would give it (the umask is
     respected, unlike ``mkstemp``'s 0600). On any failure the temporary file is removed and
     an existing ``path`` is left as it was.
     """
     path = Path(path)
+    if path.exists() and not path.is_file():
+        # os.replace would put a regular file in place of a device such as /dev/null.
+        raise FileExistsError(f"{path}: exists and is not a regular file; not replaced")
     folder = path.parent if str(path.parent) else Path(".")
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
     try:
