@@ -12,7 +12,7 @@ from sb3_contrib import MaskablePPO
 from stable_baselines3 import DQN
 
 import wrra  # noqa: F401  (registers the wrra/... ids)
-from wrra.relational import FlatFeatures
+from wrra.navigation import FlatFeatures
 
 
 def evaluate(model, episodes: int, masked: bool) -> float:

@@ -8,7 +8,8 @@ from wrra.baselines.agents import OracleAgent, PolicyAgent, evaluate_agent, run_
 from wrra.envs.house_env import HouseEnv
 from wrra.envs.oracle import oracle_route
 from wrra.envs.presets import PRESETS, load_preset
-from wrra.relational.policy import PaperPolicy, RandomPolicy
+from wrra.navigation.paper_policy import PaperPolicy
+from wrra.relational.policy import RandomPolicy
 
 
 @pytest.mark.parametrize("preset", PRESETS)

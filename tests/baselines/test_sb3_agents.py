@@ -6,7 +6,7 @@ import pytest
 
 from wrra.baselines.sb3_agents import SB3_ALGOS, make_sb3, train_sb3
 from wrra.envs.house_env import HouseEnv
-from wrra.relational.wrappers import FlatFeatures
+from wrra.navigation.flat_features import FlatFeatures
 
 
 @pytest.mark.parametrize("algo", SB3_ALGOS)

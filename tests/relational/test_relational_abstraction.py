@@ -8,6 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from wrra.navigation.vocabulary import PREDICATE_ARITY
 from wrra.relational import (
     Atom,
     Situation,
@@ -18,7 +19,6 @@ from wrra.relational import (
     is_variable,
     match,
 )
-from wrra.relational.vocabulary import PREDICATE_ARITY
 
 P = Situation.parse
 A = Atom.parse

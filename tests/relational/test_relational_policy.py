@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from wrra.relational import AbstractPolicy, Atom, PaperPolicy, RandomPolicy, Situation
+from wrra.navigation import PaperPolicy
+from wrra.relational import AbstractPolicy, Atom, RandomPolicy, Situation
 
 P = Situation.parse
 A = Atom.parse

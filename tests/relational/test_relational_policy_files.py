@@ -88,7 +88,7 @@ def mutate(change: Callable[[dict], object]) -> dict:
 
 
 BAD_POLICIES = [
-    ("not json", b"{not json", "not valid JSON"),
+    ("not json", b"{not json", "line 1 column 2"),
     ("not utf-8", b"\xff\xfe{}", "not UTF-8"),
     ("a list", [1, 2], "expected a JSON object"),
     ("other format", mutate(lambda d: d.update(format="wrra.q_abstract")), '"format"'),
@@ -153,7 +153,7 @@ BAD_POLICIES = [
         "NaN",
         b'{"format": "wrra.abstract_policy", "version": 1, '
         b'"policy": {"inRoom(X)": {"findDoor()": NaN}}}',
-        "not valid JSON",
+        "NaN is not a number JSON allows",
     ),
 ]
 

@@ -10,10 +10,10 @@ import pytest
 from fake_env import FakeRelationalEnv, chain_env, house_env
 
 from wrra.errors import ConfigError
+from wrra.navigation import PaperPolicy
 from wrra.relational import (
     AbstractPolicy,
     Atom,
-    PaperPolicy,
     SarsaConfig,
     Situation,
     TwoLevelSarsa,

@@ -9,7 +9,8 @@ import pytest
 from fake_env import FakeRelationalEnv
 
 import wrra  # noqa: F401
-from wrra.relational import AbstractSituations, Atom, FlatFeatures, Situation
+from wrra.navigation import NAVIGATION, FlatFeatures
+from wrra.relational import AbstractSituations, Atom, Situation
 
 S = Situation.parse
 ROOMS = ("kitchen", "livingroom")
@@ -49,7 +50,7 @@ def two_door_env() -> FakeRelationalEnv:
 
 
 def test_abstract_observation_and_seeded_grounding():
-    env = AbstractSituations(two_door_env())
+    env = AbstractSituations(two_door_env(), vocabulary=NAVIGATION)
     obs, info = env.reset(seed=4)
     assert obs == S(
         "inRoom(X) ∧ nonTargetRoom(X) ∧ seeDoors() ∧ notAllDoorsVisited()"
@@ -82,7 +83,7 @@ def test_abstract_behavior_without_grounding_is_passed_on_as_inapplicable():
 
 
 def test_abstract_wrapper_rejects_ground_behaviors():
-    env = AbstractSituations(two_door_env())
+    env = AbstractSituations(two_door_env(), vocabulary=NAVIGATION)
     env.reset(seed=0)
     with pytest.raises(ValueError, match="abstract"):
         env.step(Atom("goToDoor", ("d1",)))

@@ -14,9 +14,9 @@ from typing import Any
 
 import numpy as np
 
+from wrra.navigation.vocabulary import EXPLORATION, FIND_DOOR
 from wrra.relational.logic import Atom, Situation
 from wrra.relational.records import EpisodeRecord
-from wrra.relational.vocabulary import EXPLORATION, FIND_DOOR
 
 __all__ = ["OracleAgent", "PolicyAgent", "evaluate_agent", "oracle_path_length", "run_episodes"]
 

@@ -75,7 +75,7 @@ def _require_sb3() -> None:
 def make_sb3(algo: str, env: gymnasium.Env, seed: int, **overrides: Any):
     """A fresh SB3 model of ``algo`` (``"dqn"``, ``"ppo"`` or ``"maskable_ppo"``) on ``env``.
 
-    ``env`` must be a :class:`~wrra.relational.wrappers.FlatFeatures` env (or any env
+    ``env`` must be a :class:`~wrra.navigation.flat_features.FlatFeatures` env (or any env
     with ``action_masks()`` for MaskablePPO). Keyword overrides replace the defaults.
     """
     _require_sb3()

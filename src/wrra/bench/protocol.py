@@ -252,7 +252,8 @@ def _target_rows(task: RunTask) -> list[EpisodeRow]:
         return _sb3_rows(task, env, layout.name, oracle_length, t0)
     if method in ("random", "paper-policy", "oracle"):
         from wrra.baselines.agents import OracleAgent, PolicyAgent, run_episodes
-        from wrra.relational.policy import PaperPolicy, RandomPolicy
+        from wrra.navigation.paper_policy import PaperPolicy
+        from wrra.relational.policy import RandomPolicy
 
         if method == "oracle":
             agent: Any = OracleAgent()
@@ -261,11 +262,14 @@ def _target_rows(task: RunTask) -> list[EpisodeRow]:
             agent = PolicyAgent(policy, seed=task.seed)
         records = run_episodes(env, agent, p.target_episodes, reset_seeds=seeds)
     else:
+        from wrra.navigation.vocabulary import NAVIGATION
         from wrra.relational.sarsa import TwoLevelSarsa
 
         if method == TRANSFER_METHOD:
             policy_path, q_path = _policy_paths(task)
-            learner = TwoLevelSarsa.from_transfer(_sarsa_config(p, task.seed), policy_path, q_path)
+            learner = TwoLevelSarsa.from_transfer(
+                _sarsa_config(p, task.seed), policy_path, q_path, vocabulary=NAVIGATION
+            )
         else:
             use_abstract = method == "two-level-scratch"
             learner = TwoLevelSarsa(_sarsa_config(p, task.seed, use_abstract=use_abstract))
@@ -275,7 +279,7 @@ def _target_rows(task: RunTask) -> list[EpisodeRow]:
 
 def _sb3_rows(task: RunTask, env, house: str, oracle_length: float, t0: float):
     from wrra.baselines.sb3_agents import train_sb3
-    from wrra.relational.wrappers import FlatFeatures
+    from wrra.navigation.flat_features import FlatFeatures
 
     _, episodes = train_sb3(
         SB3_METHODS[task.method], FlatFeatures(env), task.protocol.sb3_steps, seed=task.seed

@@ -19,12 +19,13 @@ def run(args: argparse.Namespace) -> int:
     from wrra.baselines.agents import PolicyAgent, evaluate_agent
     from wrra.bench.metrics import mean_ci
     from wrra.errors import WrraError
+    from wrra.navigation.vocabulary import NAVIGATION
     from wrra.relational.policy import AbstractPolicy
 
     if args.episodes < 1:
         raise CommandError("--episodes must be at least 1")
     try:
-        policy = AbstractPolicy.load(args.policy)
+        policy = AbstractPolicy.load(args.policy, vocabulary=NAVIGATION)
     except (WrraError, OSError) as exc:
         raise CommandError(str(exc)) from exc
     env = make_env(args)

@@ -46,7 +46,7 @@ def run_case_study(
     max_steps: int = 30,
     render_dir: str | Path | None = None,
 ) -> tuple[list[CaseStudyStep], bool]:
-    """Run ``policy`` (default: the paper's :class:`~wrra.relational.policy.PaperPolicy`)
+    """Run ``policy`` (default: the paper's :class:`~wrra.navigation.paper_policy.PaperPolicy`)
     greedily and return the steps met and whether the target room was truly reached.
 
     With ``render_dir``, one PNG per step (``step_00.png``, ...) shows the house, the
@@ -54,7 +54,7 @@ def run_case_study(
     """
     import wrra  # noqa: F401  (registers the ids)
     from wrra.relational.abstraction import abstract
-    from wrra.relational.policy import PaperPolicy
+    from wrra.navigation.paper_policy import PaperPolicy
 
     policy = policy if policy is not None else PaperPolicy()
     env = gymnasium.make(env_id, render_mode="rgb_array" if render_dir else None)

@@ -11,10 +11,10 @@ import numpy as np
 
 from wrra.envs.layout import HouseLayout
 from wrra.errors import ConfigError
+from wrra.navigation.spaces import BehaviorSpace, SituationSpace
+from wrra.navigation.vocabulary import parse_behavior
 from wrra.perception.detections import BehaviorResult
 from wrra.relational.logic import Atom, Situation
-from wrra.relational.spaces import BehaviorSpace, SituationSpace
-from wrra.relational.vocabulary import parse_behavior
 
 __all__ = ["HouseEnv", "Rewards"]
 
@@ -54,7 +54,7 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
     episode is a relational MDP whose states are ground situations.
 
     ## Action Space
-    A ground behavior (:class:`~wrra.relational.spaces.BehaviorSpace`): an ``Atom`` or
+    A ground behavior (:class:`~wrra.navigation.spaces.BehaviorSpace`): an ``Atom`` or
     its text, one of ``findDoor()``, ``goToDoor(d)``, ``goToNextPlace(p)``,
     ``exploration()``. The applicable ones are in ``info["valid_behaviors"]``. A
     well-formed behavior that is not applicable now is a no-op step with a penalty and
@@ -62,10 +62,10 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
 
     ## Observation Space
     A ground :class:`~wrra.relational.logic.Situation`
-    (:class:`~wrra.relational.spaces.SituationSpace`): the conjunction of the true
+    (:class:`~wrra.navigation.spaces.SituationSpace`): the conjunction of the true
     atoms, e.g. ``inRoom(livingroom) ∧ nonTargetRoom(livingroom) ∧ seeNoDoors() ∧
     notAllDoorsVisited()``. Use :class:`~wrra.relational.wrappers.AbstractSituations`
-    for abstract situations and :class:`~wrra.relational.wrappers.FlatFeatures` for a
+    for abstract situations and :class:`~wrra.navigation.flat_features.FlatFeatures` for a
     fixed-length binary vector.
 
     ## Relational vocabulary

@@ -1,12 +1,14 @@
-"""wrra.relational: atoms and situations, abstraction and grounding, abstract
-policies and the two-level SARSA learner.
+"""wrra.relational: the domain-free relational core.
 
-Nothing here imports physics; learners run on any env whose observations are
-:class:`Situation` values and whose ``info["valid_behaviors"]`` lists the valid
-ground behaviors.
+Atoms and situations, vocabularies, abstraction φ, grounding and matching, abstract
+policies and their files, and the two-level SARSA learner. Nothing here names a
+task's predicates (the navigation task's are in :mod:`wrra.navigation`) or imports
+physics; learners run on any env whose observations are :class:`Situation` values
+and whose ``info["valid_behaviors"]`` lists the valid ground behaviors.
 """
 
 from wrra.relational.abstraction import (
+    MAX_TERMS,
     AbstractionError,
     abstract,
     abstract_behavior,
@@ -16,24 +18,24 @@ from wrra.relational.abstraction import (
 )
 from wrra.relational.config import SarsaConfig
 from wrra.relational.interning import Choices, Interner
-from wrra.relational.logic import Atom, Situation, is_variable
+from wrra.relational.logic import Atom, Situation, declare_order, is_variable
 from wrra.relational.policy import (
-    PAPER_RULES,
     AbstractPolicy,
-    PaperPolicy,
     Policy,
     RandomPolicy,
     Rule,
+    RulePolicy,
     load_q_abstract,
     save_q_abstract,
 )
 from wrra.relational.records import EpisodeRecord
 from wrra.relational.sarsa import TwoLevelSarsa
 from wrra.relational.spaces import BehaviorSpace, SituationSpace
-from wrra.relational.wrappers import AbstractSituations, FlatFeatures
+from wrra.relational.vocabulary import Symbol, Vocabulary
+from wrra.relational.wrappers import AbstractSituations
 
 __all__ = [
-    "PAPER_RULES",
+    "MAX_TERMS",
     "AbstractPolicy",
     "AbstractSituations",
     "AbstractionError",
@@ -41,19 +43,21 @@ __all__ = [
     "BehaviorSpace",
     "Choices",
     "EpisodeRecord",
-    "FlatFeatures",
     "Interner",
-    "PaperPolicy",
     "Policy",
     "RandomPolicy",
     "Rule",
+    "RulePolicy",
     "SarsaConfig",
     "Situation",
     "SituationSpace",
+    "Symbol",
     "TwoLevelSarsa",
+    "Vocabulary",
     "abstract",
     "abstract_behavior",
     "canonical_renaming",
+    "declare_order",
     "grounding",
     "is_variable",
     "load_q_abstract",

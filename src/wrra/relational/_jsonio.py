@@ -2,50 +2,25 @@
 
 from __future__ import annotations
 
+import errno
 import json
 import math
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 from wrra.errors import PolicyFormatError
+from wrra.files import atomic_write_text
+from wrra.jsonfile import read_json
 
-__all__ = ["read_versioned", "write_json_atomic"]
+__all__ = ["check_number", "read_versioned", "write_json_atomic"]
 
 
 def write_json_atomic(path: str | os.PathLike[str], payload: Any) -> Path:
     """Write ``payload`` as JSON to ``path`` through a temporary file and a rename,
-    so a reader never sees half a file."""
-    path = Path(path)
+    so a reader never sees half a file (the umask is respected)."""
     text = json.dumps(payload, ensure_ascii=False, indent=1, allow_nan=False) + "\n"
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as handle:
-            handle.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
-
-
-def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
-    seen: dict[str, Any] = {}
-    for key, value in pairs:
-        if key in seen:
-            raise _Duplicate(key)
-        seen[key] = value
-    return seen
-
-
-class _Duplicate(Exception):
-    pass
-
-
-def _reject_constant(name: str) -> float:
-    raise ValueError(f"{name} is not a number JSON allows")
+    return atomic_write_text(path, text)
 
 
 def read_versioned(
@@ -58,8 +33,9 @@ def read_versioned(
 
     Raises:
         FileNotFoundError: no such file.
-        PolicyFormatError: not JSON, another format, a newer or invalid version, a
-            missing or non-object body, duplicate keys or unknown top-level keys. The
+        PolicyFormatError: an unreadable file, not strict JSON (see
+            :func:`wrra.jsonfile.parse_json`), another format, a newer or invalid
+            version, a missing or non-object body, or unknown top-level keys. The
             message starts with the file name.
     """
     path = Path(path)
@@ -67,16 +43,9 @@ def read_versioned(
     def fail(problem: str) -> PolicyFormatError:
         return PolicyFormatError(f"{path}: {problem}")
 
-    try:
-        text = path.read_text(encoding="utf-8")
-    except UnicodeDecodeError as exc:
-        raise fail(f"not UTF-8 text ({exc.reason} at byte {exc.start})") from None
-    try:
-        data = json.loads(text, object_pairs_hook=_no_duplicates, parse_constant=_reject_constant)
-    except _Duplicate as exc:
-        raise fail(f"duplicate key {exc.args[0]!r}") from None
-    except ValueError as exc:
-        raise fail(f"not valid JSON ({exc})") from None
+    if not path.exists():
+        raise FileNotFoundError(errno.ENOENT, "no such file", str(path))
+    data = read_json(path, PolicyFormatError)
     if not isinstance(data, dict):
         raise fail(f"expected a JSON object, found {type(data).__name__}")
     if data.get("format") != fmt:

@@ -14,20 +14,19 @@ the canonical naming that makes this a true invariant is ours:
 
 Variables are named by rank: ``X``, ``Y``, ``Z``, ``U``, ``V``, ``W``, then
 ``X6``, ``X7`` and so on. Arguments that are already variables are renamed like
-constants, so ``abstract(abstract(s)) == abstract(s)``.
+constants, so ``abstract(abstract(s)) == abstract(s)``. When every atom has at most
+one argument, terms of one colour are always interchangeable, so step 3 reduces to
+naming them in the order of their names (no search).
 
->>> s = Situation.parse("inRoom(livingroom) ∧ nonTargetRoom(livingroom) ∧ "
-...     "seeDoors() ∧ notAllDoorsVisited() ∧ seeNonVisitedDoor(d1) ∧ seeNextPlace(p2)")
->>> for atom in abstract(s):
-...     print(atom)
-inRoom(X)
-nonTargetRoom(X)
-seeDoors()
-notAllDoorsVisited()
-seeNonVisitedDoor(Y)
-seeNextPlace(Z)
->>> grounding(Atom.parse("goToNextPlace(Z)"), s)
-(Atom(predicate='goToNextPlace', args=('p2',)),)
+Situations with more than :data:`MAX_TERMS` terms (:data:`MAX_LINKED_TERMS` when an
+atom has several arguments) are refused with :class:`AbstractionError`, so that no
+input makes φ run for minutes.
+
+>>> s = Situation.parse("on(a, b) ∧ on(b, c) ∧ clear(a) ∧ ontable(c)")
+>>> print(abstract(s))
+clear(X) ∧ on(X, Y) ∧ on(Y, Z) ∧ ontable(Z)
+>>> grounding(Atom.parse("unstack(X, Y)"), s)
+(Atom.parse('unstack(a, b)'),)
 """
 
 from __future__ import annotations
@@ -36,9 +35,11 @@ from collections.abc import Iterable, Iterator
 from functools import lru_cache
 
 from wrra.errors import WrraError
-from wrra.relational.logic import Atom, Situation, is_variable
+from wrra.relational.logic import Atom, Situation, is_variable, on_order_change
 
 __all__ = [
+    "MAX_LINKED_TERMS",
+    "MAX_TERMS",
     "AbstractionError",
     "abstract",
     "abstract_behavior",
@@ -51,12 +52,24 @@ __all__ = [
 _FIRST_NAMES = ("X", "Y", "Z", "U", "V", "W")
 
 #: Leaves of the tie-breaking search before giving up; only situations with many
-#: non-interchangeable but colour-equivalent terms (none in our vocabulary) get near it.
+#: non-interchangeable but colour-equivalent terms get near it.
 SEARCH_BUDGET = 20_000
+
+#: Most distinct terms (constants or variables) of a situation that φ, grounding and
+#: the policy files accept when every atom has at most one argument (φ then costs
+#: O(n log n) in the terms).
+MAX_TERMS = 1024
+
+#: The same limit for situations with an atom of two or more arguments: colour
+#: refinement and the tie-breaking search grow as n³ there (a cycle of 64 terms takes
+#: about a second, of 128 about eight). Such situations may also hold at most
+#: ``4 * MAX_LINKED_TERMS`` atoms (the matching search recurses once per atom).
+MAX_LINKED_TERMS = 64
 
 
 class AbstractionError(WrraError, ValueError):
-    """A situation whose canonical naming needs more search than the budget allows."""
+    """A situation too large to name canonically (over :data:`MAX_TERMS` or
+    :data:`MAX_LINKED_TERMS` terms, or more tie-breaking search than the budget)."""
 
 
 def variable_name(rank: int) -> str:
@@ -118,13 +131,26 @@ def _solutions(
     yield from extend(0)
 
 
-def _order(pattern: Iterable[Atom], situation: Situation) -> list[Atom]:
-    # Atoms with few candidate rows first: failures are found early.
+def _order(pattern: Iterable[Atom], situation: Situation, bound: Iterable[str] = ()) -> list[Atom]:
+    """The pattern's atoms in search order: atoms with few candidate rows first, but
+    always one that shares a variable with those placed before (or with ``bound``)
+    when there is one, so that a chain of binary atoms is followed along the chain
+    instead of guessed at both ends."""
     counts: dict[tuple[str, int], int] = {}
     for atom in situation.atoms:
         key = (atom.predicate, atom.arity)
         counts[key] = counts.get(key, 0) + 1
-    return sorted(pattern, key=lambda a: (counts.get((a.predicate, a.arity), 0), a.sort_key()))
+    left = sorted(pattern, key=lambda a: (counts.get((a.predicate, a.arity), 0), a.sort_key()))
+    if all(a.arity <= 1 for a in left):
+        return left
+    known = set(bound)
+    ordered: list[Atom] = []
+    while left:
+        pick = next((a for a in left if any(t in known for t in a.args)), left[0])
+        left.remove(pick)
+        ordered.append(pick)
+        known.update(t for t in pick.args if is_variable(t))
+    return ordered
 
 
 def match(pattern: Situation | Iterable[Atom], situation: Situation) -> list[dict[str, str]]:
@@ -134,9 +160,8 @@ def match(pattern: Situation | Iterable[Atom], situation: Situation) -> list[dic
     it is partial: ``situation`` may hold other atoms too. Two variables may be bound
     to the same constant. The substitutions are sorted.
 
-    >>> match(Situation.parse("seeNonVisitedDoor(Y)"),
-    ...       Situation.parse("seeNonVisitedDoor(d2) ∧ seeNonVisitedDoor(d1)"))
-    [{'Y': 'd1'}, {'Y': 'd2'}]
+    >>> match(Situation.parse("clear(Y)"), Situation.parse("clear(b) ∧ clear(a)"))
+    [{'Y': 'a'}, {'Y': 'b'}]
     """
     atoms = pattern.atoms if isinstance(pattern, Situation) else frozenset(pattern)
     found = _solutions(_order(atoms, situation), _index(situation), {}, injective=False)
@@ -154,12 +179,24 @@ class _Canon:
         self.situation = situation
         self.atoms = situation.sorted_atoms()
         self.terms = sorted({t for a in self.atoms for t in a.args})
+        self.multi_arg = any(a.arity > 1 for a in self.atoms)
+        limit = MAX_LINKED_TERMS if self.multi_arg else MAX_TERMS
+        if self.multi_arg and len(self.atoms) > 4 * MAX_LINKED_TERMS:
+            raise AbstractionError(
+                f"a situation with atoms of several arguments has {len(self.atoms)} atoms, "
+                f"over the limit of {4 * MAX_LINKED_TERMS}"
+            )
+        if len(self.terms) > limit:
+            kind = "with atoms of several arguments " if self.multi_arg else ""
+            raise AbstractionError(
+                f"a situation {kind}has {len(self.terms)} terms, over the limit of {limit} "
+                f"(it begins {' ∧ '.join(str(a) for a in self.atoms[:3])} ∧ …)"
+            )
         self.occurrences: dict[str, list[tuple[int, int]]] = {t: [] for t in self.terms}
         for i, atom in enumerate(self.atoms):
             for pos, term in enumerate(atom.args):
                 self.occurrences[term].append((i, pos))
         self.heads = [(a.sort_key()[0], a.predicate, a.arity) for a in self.atoms]
-        self.multi_arg = any(a.arity > 1 for a in self.atoms)
         self.leaves = 0
 
     @staticmethod
@@ -247,7 +284,13 @@ def _renaming(situation: Situation) -> tuple[tuple[str, str], ...]:
     canon = _Canon(situation)
     if not canon.terms:
         return ()
-    _, ranks = canon.search(canon.initial())
+    if canon.multi_arg:
+        _, ranks = canon.search(canon.initial())
+    else:
+        # Unary atoms: terms of one colour are interchangeable, and the search would
+        # individualize them in name order; do that directly.
+        initial = canon.initial()
+        ranks = canon._rerank({t: (initial[t], t) for t in canon.terms})
     return tuple((t, variable_name(r)) for t, r in sorted(ranks.items()))
 
 
@@ -278,8 +321,11 @@ def _variable_rank(name: str) -> int:
     return int(name[1:])
 
 
-def _isomorphism_exists(sigma_atoms: list[Atom], index: dict, binding: dict[str, str]) -> bool:
-    return next(_solutions(sigma_atoms, index, dict(binding), injective=True), None) is not None
+def _isomorphism_exists(
+    sigma_atoms: list[Atom], situation: Situation, index: dict, binding: dict[str, str]
+) -> bool:
+    pattern = _order(sigma_atoms, situation, binding)
+    return next(_solutions(pattern, index, dict(binding), injective=True), None) is not None
 
 
 @lru_cache(maxsize=65536)
@@ -291,13 +337,15 @@ def abstract_behavior(behavior: Atom, situation: Situation) -> Atom:
     constants give the same abstract behavior. An argument that does not occur in
     ``situation`` becomes a fresh variable ranked after those of φ(s).
 
-    >>> s = Situation.parse("inRoom(kitchen) ∧ seeNonVisitedDoor(d1)")
-    >>> str(abstract_behavior(Atom.parse("goToDoor(d1)"), s))
-    'goToDoor(Y)'
+    >>> s = Situation.parse("holding(a) ∧ clear(b) ∧ clear(c)")
+    >>> [str(abstract_behavior(Atom.parse(b), s)) for b in ("stack(a, b)", "stack(a, c)")]
+    ['stack(Z, X)', 'stack(Z, X)']
     """
     sigma = abstract(situation)
     sigma_terms = sorted({t for a in sigma.atoms for t in a.args}, key=_variable_rank)
     terms = {t for a in situation.atoms for t in a.args}
+    if all(a.arity <= 1 for a in situation.atoms):
+        return _unary_abstract_behavior(behavior, situation, sigma, sigma_terms)
     pattern = _order(sigma.atoms, situation)
     index = _index(situation)
     binding: dict[str, str] = {}  # variable of φ(s) -> term of s
@@ -314,7 +362,7 @@ def abstract_behavior(behavior: Atom, situation: Situation) -> Atom:
             if var in binding:
                 continue
             trial = {**binding, var: arg}
-            if _isomorphism_exists(pattern, index, trial):
+            if _isomorphism_exists(pattern, situation, index, trial):
                 binding = trial
                 chosen[arg] = var
                 break
@@ -330,6 +378,8 @@ def _grounding(abstract_behavior: Atom, situation: Situation) -> tuple[Atom, ...
     variables = list(dict.fromkeys(a for a in abstract_behavior.args if is_variable(a)))
     if any(v not in sigma_terms for v in variables):
         return ()
+    if all(a.arity <= 1 for a in situation.atoms):
+        return _unary_grounding(abstract_behavior, situation, sigma, variables)
     pattern = _order(sigma.atoms, situation)
     index = _index(situation)
     constants = sorted({t for a in situation.atoms for t in a.args})
@@ -343,8 +393,63 @@ def _grounding(abstract_behavior: Atom, situation: Situation) -> tuple[Atom, ...
             if value in binding.values():
                 continue
             trial = {**binding, variables[i]: value}
-            if _isomorphism_exists(pattern, index, trial):
+            if _isomorphism_exists(pattern, situation, index, trial):
                 assign(i + 1, trial)
+
+    assign(0, {})
+    return tuple(sorted(found, key=str))
+
+
+def _unary_abstract_behavior(
+    behavior: Atom, situation: Situation, sigma: Situation, sigma_terms: list[str]
+) -> Atom:
+    # Unary: a variable of φ(s) can stand for a term exactly when both occur in the
+    # same predicates, so each argument takes the first free variable of its colour.
+    have = _colours(situation)
+    want = _colours(sigma)
+    chosen: dict[str, str] = {}
+    taken: set[str] = set()
+    fresh = len(sigma_terms)
+    for arg in behavior.args:
+        if arg in chosen:
+            continue
+        if arg not in have:
+            chosen[arg] = variable_name(fresh)
+            fresh += 1
+            continue
+        var = next(v for v in sigma_terms if v not in taken and want[v] == have[arg])
+        chosen[arg] = var
+        taken.add(var)
+    return behavior.substitute(chosen)
+
+
+def _colours(situation: Situation) -> dict[str, frozenset[str]]:
+    """Each term of a unary situation with the predicates it occurs in."""
+    found: dict[str, set[str]] = {}
+    for atom in situation.atoms:
+        for term in atom.args:
+            found.setdefault(term, set()).add(atom.predicate)
+    return {t: frozenset(p) for t, p in found.items()}
+
+
+def _unary_grounding(
+    alpha: Atom, situation: Situation, sigma: Situation, variables: list[str]
+) -> tuple[Atom, ...]:
+    # In a unary situation the maps of φ(s) onto s are exactly the bijections that keep
+    # each term's set of predicates, so a variable grounds to any term of its colour.
+    want = _colours(sigma)
+    by_colour: dict[frozenset[str], list[str]] = {}
+    for term, colour in sorted(_colours(situation).items()):
+        by_colour.setdefault(colour, []).append(term)
+    found: set[Atom] = set()
+
+    def assign(i: int, binding: dict[str, str]) -> None:
+        if i == len(variables):
+            found.add(alpha.substitute(binding))
+            return
+        for value in by_colour.get(want[variables[i]], ()):
+            if value not in binding.values():
+                assign(i + 1, {**binding, variables[i]: value})
 
     assign(0, {})
     return tuple(sorted(found, key=str))
@@ -358,3 +463,12 @@ def grounding(abstract_behavior: Atom, situation: Situation) -> tuple[Atom, ...]
     variable that φ(s) does not have gives nothing. Constants stay as they are.
     """
     return _grounding(abstract_behavior, situation)
+
+
+def _clear_caches() -> None:
+    for cached in (_renaming, abstract, abstract_behavior, _grounding):
+        cached.cache_clear()
+
+
+# φ's canonical names depend on the predicate order; a newly declared order voids them.
+on_order_change(_clear_caches)

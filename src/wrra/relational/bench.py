@@ -30,30 +30,32 @@ __all__ = ["make_stream", "sarsa_step_cost"]
 
 Step = tuple[Situation, list[Atom], float, bool]
 
-_ROOMS = ("kitchen", "livingroom", "bedroom", "bathroom", "hallway")
+_KINDS = ("k1", "k2", "k3", "k4", "k5")
 
 
 def _random_situation(rng: np.random.Generator) -> tuple[Situation, list[Atom]]:
-    room = _ROOMS[int(rng.integers(len(_ROOMS)))]
-    atoms = [Atom("inRoom", (room,)), Atom("nonTargetRoom", (room,))]
-    doors = [f"d{int(i)}" for i in rng.choice(8, size=int(rng.integers(0, 4)), replace=False)]
-    atoms.append(Atom("seeDoors") if doors else Atom("seeNoDoors"))
-    atoms.append(Atom("notAllDoorsVisited") if rng.random() < 0.7 else Atom("allDoorsVisited"))
-    valid = [Atom("exploration"), Atom("findDoor")]
-    for d in doors:
-        seen = "seeVisitedDoor" if rng.random() < 0.4 else "seeNonVisitedDoor"
-        atoms.append(Atom(seen, (d,)))
-        valid.append(Atom("goToDoor", (d,)))
-    if doors and rng.random() < 0.4:
-        place = f"p{int(rng.integers(1, 9))}"
-        atoms.append(Atom("seeNextPlace", (place,)))
-        valid.append(Atom("goToNextPlace", (place,)))
+    # The shape of a typical task situation: a kind of place, a few flags, up to three
+    # objects in view (each fresh or used) and sometimes a next place.
+    kind = _KINDS[int(rng.integers(len(_KINDS)))]
+    atoms = [Atom("kind", (kind,)), Atom("notGoal", (kind,))]
+    objects = [f"o{int(i)}" for i in rng.choice(8, size=int(rng.integers(0, 4)), replace=False)]
+    atoms.append(Atom("seeSome") if objects else Atom("seeNone"))
+    atoms.append(Atom("someFresh") if rng.random() < 0.7 else Atom("allUsed"))
+    valid = [Atom("look"), Atom("search")]
+    for o in objects:
+        seen = "used" if rng.random() < 0.4 else "fresh"
+        atoms.append(Atom(seen, (o,)))
+        valid.append(Atom("approach", (o,)))
+    if objects and rng.random() < 0.4:
+        place = f"q{int(rng.integers(1, 9))}"
+        atoms.append(Atom("nextPlace", (place,)))
+        valid.append(Atom("enter", (place,)))
     return Situation(frozenset(atoms)), sorted(valid, key=str)
 
 
 def make_stream(n_steps: int, n_situations: int = 60, seed: int = 0) -> list[Step]:
     """``n_steps`` observations ``(situation, valid behaviors, reward, terminated)``
-    drawn from a pool of ``n_situations`` random navigation situations; episodes
+    drawn from a pool of ``n_situations`` random situations; episodes
     last 5 to 30 steps."""
     rng = np.random.default_rng(seed)
     pool = [_random_situation(rng) for _ in range(n_situations)]

@@ -1,45 +1,77 @@
 """Atoms and situations: the ground and abstract relational values.
 
 An :class:`Atom` is a predicate applied to arguments, written as in the paper:
-``inRoom(livingroom)``, ``seeDoors()``. Arguments starting with an upper-case letter
-are variables (``X``, ``Y``), anything else is a constant (``livingroom``, ``d1``).
+``on(a, b)``, ``handEmpty()``. Arguments starting with an upper-case letter are
+variables (``X``, ``Y``), anything else is a constant (``a``, ``table1``).
 A :class:`Situation` is an immutable conjunction of atoms that lists only its true
 atoms; it prints with `` ∧ `` in a canonical sorted order.
 
->>> s = Situation.parse("seeDoors() ∧ inRoom(livingroom)")
+Nothing here knows a domain: the predicates of a task (e.g. :mod:`wrra.navigation`'s)
+are data, and a vocabulary only declares the order they print in.
+
+>>> s = Situation.parse("ontable(b) ∧ holding(a)")
 >>> str(s)
-'inRoom(livingroom) ∧ seeDoors()'
->>> Atom.parse("goToDoor(d1)").args
-('d1',)
+'holding(a) ∧ ontable(b)'
+>>> Atom.parse("stack(a, b)").args
+('a', 'b')
 """
 
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 
-__all__ = ["PREDICATE_ORDER", "Atom", "Situation", "is_variable"]
+__all__ = [
+    "Atom",
+    "Situation",
+    "declare_order",
+    "declared_order",
+    "is_variable",
+    "on_order_change",
+]
 
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
-
-#: The paper's order of the situation predicates; it makes ``str(situation)`` read as
-#: in the paper. Predicates not listed sort after these, alphabetically.
-PREDICATE_ORDER: tuple[str, ...] = (
-    "inRoom",
-    "inTargetRoom",
-    "nonTargetRoom",
-    "inUnknownRoom",
-    "seeDoors",
-    "seeNoDoors",
-    "notAllDoorsVisited",
-    "allDoorsVisited",
-    "seeNonVisitedDoor",
-    "seeVisitedDoor",
-    "seeNextPlace",
-)
-_RANK = {p: i for i, p in enumerate(PREDICATE_ORDER)}
 _SEPARATORS = ("∧", "&", ",")
+
+# The canonical order of predicates. The core knows no domain: a vocabulary declares its
+# predicates (wrra.navigation does at import), so that situations print in the order its
+# readers expect; undeclared predicates sort after the declared ones, alphabetically.
+_RANK: dict[str, int] = {}
+_ON_ORDER_CHANGE: list[Callable[[], None]] = []
+
+
+def declare_order(predicates: Iterable[str]) -> None:
+    """Place ``predicates`` in the canonical atom order, after those declared before.
+
+    The order is append-only: a predicate declared again keeps its first place, so the
+    canonical form of a situation over declared predicates never changes. Caches that
+    depend on the order (φ's) are cleared when a new predicate is placed. Declare a
+    vocabulary once, when its module is imported, before any situation is abstracted.
+
+    Raises:
+        ValueError: a name that is not a predicate name.
+    """
+    added = False
+    for name in predicates:
+        if not isinstance(name, str) or not _NAME.fullmatch(name):
+            raise ValueError(f"predicate {name!r} is not a name")
+        if name not in _RANK:
+            _RANK[name] = len(_RANK)
+            added = True
+    if added:
+        for clear in _ON_ORDER_CHANGE:
+            clear()
+
+
+def declared_order() -> tuple[str, ...]:
+    """The declared predicates, in canonical order."""
+    return tuple(sorted(_RANK, key=_RANK.__getitem__))
+
+
+def on_order_change(callback: Callable[[], None]) -> None:
+    """Call ``callback`` whenever :func:`declare_order` places a new predicate."""
+    _ON_ORDER_CHANGE.append(callback)
 
 
 def is_variable(term: str) -> bool:
@@ -79,7 +111,8 @@ class Atom:
         return (Atom, (self.predicate, self.args))
 
     def sort_key(self) -> tuple[int, str, tuple[str, ...]]:
-        """Canonical order: the paper's predicate order, then name and arguments."""
+        """Canonical order: declared predicates first (:func:`declare_order`), then
+        by name and arguments."""
         return (_RANK.get(self.predicate, len(_RANK)), self.predicate, self.args)
 
     def __lt__(self, other: Atom) -> bool:
@@ -106,7 +139,7 @@ class Atom:
 
     @classmethod
     def parse(cls, text: str) -> Atom:
-        """Read one atom, e.g. ``goToDoor(d1)``; ``findDoor`` without parentheses is
+        """Read one atom, e.g. ``stack(a, b)``; ``handEmpty`` without parentheses is
         accepted for arity-0 atoms. Malformed text raises ``ValueError``."""
         atom, end = _parse_atom(text, _skip(text, 0))
         end = _skip(text, end)
@@ -166,7 +199,7 @@ class Situation:
 
     @classmethod
     def of(cls, *atoms: Atom | str) -> Situation:
-        """Build from atoms or their text: ``Situation.of("seeDoors()", "inRoom(x)")``."""
+        """Build from atoms or their text: ``Situation.of("handEmpty()", "clear(a)")``."""
         return cls(frozenset(a if isinstance(a, Atom) else Atom.parse(a) for a in atoms))
 
     @classmethod
@@ -190,7 +223,8 @@ class Situation:
                 raise _error(text, pos, "expected an atom after the separator")
 
     def sorted_atoms(self) -> tuple[Atom, ...]:
-        """The atoms in canonical order (the paper's predicate order, then arguments)."""
+        """The atoms in canonical order (declared predicates first, then by name and
+        arguments)."""
         return tuple(sorted(self.atoms, key=Atom.sort_key))
 
     def __iter__(self) -> Iterator[Atom]:

@@ -1,19 +1,27 @@
-"""Policies over relational situations: abstract tables, the paper's rules, random.
+"""Policies over relational situations: abstract tables, ordered rules, random.
 
 Every policy here answers ``probabilities(situation, valid_behaviors)`` with a
 distribution over the valid GROUND behaviors and ``sample(...)`` draws from it, so
 they are interchangeable as agents. Abstract policies (:class:`AbstractPolicy`,
-:class:`PaperPolicy`) also answer ``abstract_probabilities``, which the two-level
+:class:`RulePolicy`) also answer ``abstract_probabilities``, which the two-level
 learner uses as a starting abstract policy.
 
 Files (``AbstractPolicy.save`` / ``load``, ``save_q_abstract`` /
 ``load_q_abstract``) are versioned JSON, written atomically::
 
     {"format": "wrra.abstract_policy", "version": 1,
-     "policy": {"inRoom(X) ∧ seeNonVisitedDoor(Y)": {"goToDoor(Y)": 0.9, "findDoor()": 0.1}},
+     "policy": {"holding(X) ∧ clear(Y)": {"stack(X, Y)": 0.9, "putDown(X)": 0.1}},
      "metadata": {...}}
 
-Keys are read back canonically (any variable names; ``&`` or ``,`` work too).
+Keys are read back canonically (any variable names; ``&`` or ``,`` work too). A file
+is refused with :class:`~wrra.errors.PolicyFormatError` naming the row when:
+
+- a row names a predicate or behavior the given vocabulary does not know;
+- a behavior has a variable its situation does not have, other than the situation's
+  next variable (which :func:`~wrra.relational.abstraction.abstract_behavior` gives
+  an argument outside the situation, e.g. ``pickUp(X)`` in ``handEmpty()``);
+- a situation is over :data:`~wrra.relational.abstraction.MAX_TERMS` terms;
+- the file has no row.
 """
 
 from __future__ import annotations
@@ -29,21 +37,30 @@ import numpy as np
 
 from wrra.errors import PolicyFormatError
 from wrra.relational._jsonio import check_number, read_versioned, write_json_atomic
-from wrra.relational.abstraction import abstract, abstract_behavior, match
+from wrra.relational.abstraction import (
+    AbstractionError,
+    abstract,
+    abstract_behavior,
+    match,
+    variable_name,
+)
 from wrra.relational.logic import Atom, Situation, is_variable
+from wrra.relational.vocabulary import Vocabulary
 
 __all__ = [
     "POLICY_FORMAT",
     "POLICY_VERSION",
     "Q_ABSTRACT_FORMAT",
     "Q_ABSTRACT_VERSION",
+    "RUN_ID",
     "AbstractPolicy",
     "AbstractPolicyLike",
-    "PaperPolicy",
     "Policy",
     "RandomPolicy",
     "Rule",
+    "RulePolicy",
     "load_q_abstract",
+    "read_q_abstract",
     "save_q_abstract",
 ]
 
@@ -51,6 +68,8 @@ POLICY_FORMAT = "wrra.abstract_policy"
 POLICY_VERSION = 1
 Q_ABSTRACT_FORMAT = "wrra.q_abstract"
 Q_ABSTRACT_VERSION = 1
+#: Metadata key of the id that a learner's ``save`` gives both of its files.
+RUN_ID = "run_id"
 _SUM_TOLERANCE = 1e-6
 
 Table = dict[Situation, dict[Atom, float]]
@@ -136,42 +155,87 @@ class _Sampling:
 # canonical tables
 
 
+Row = tuple[str, Situation, Mapping[Atom, float]]
+
+
+def _checked_row(
+    name: str,
+    sigma: Situation,
+    row: Mapping[Atom, float],
+    fail: Callable[[str], Exception],
+    vocabulary: Vocabulary | None,
+) -> Situation:
+    """φ(σ) after every check of one row; ``name`` is how the row is shown."""
+    if not isinstance(sigma, Situation):
+        raise fail(f"a key must be a Situation, found {type(sigma).__name__}")
+    where = f"row {name!r}"
+    constants = sigma.constants
+    if constants:
+        raise fail(f"{where}: abstract situation {sigma} has constants: {', '.join(constants)}")
+    if vocabulary is not None:
+        try:
+            vocabulary.check_situation(sigma)
+        except ValueError as exc:
+            raise fail(f"{where}: {exc}") from None
+    try:
+        canon = abstract(sigma)
+    except AbstractionError as exc:
+        raise fail(f"{where}: {exc}") from None
+    terms = {t for a in sigma.atoms for t in a.args}
+    for alpha in row:
+        if not isinstance(alpha, Atom):
+            raise fail(f"{where}: a behavior must be an Atom, found {alpha!r}")
+        if any(not is_variable(a) for a in alpha.args):
+            raise fail(f"{where}: abstract behavior {alpha} has constants")
+        if vocabulary is not None:
+            try:
+                vocabulary.check_behavior(alpha)
+            except ValueError as exc:
+                raise fail(f"{where}: {exc}") from None
+        free = [v for v in dict.fromkeys(alpha.args) if v not in terms]
+        fresh = [variable_name(len(terms) + i) for i in range(len(free))]
+        if free != fresh:
+            raise fail(
+                f"{where}: behavior {alpha} has variable(s) {', '.join(free)} that the "
+                f"situation does not have; an argument outside the situation is written "
+                f"{', '.join(fresh)} (the next variable after the situation's)"
+            )
+    return canon
+
+
 def _canonical(
-    rows: Iterable[tuple[Situation, Mapping[Atom, float]]],
+    rows: Iterable[Row],
     fail: Callable[[str], Exception],
     merge: bool,
+    vocabulary: Vocabulary | None = None,
 ) -> Table:
     """Rename keys canonically: σ to φ(σ), α to its canonical abstract behavior.
 
     ``merge`` sums entries that become the same α (policies); otherwise that is an
-    error (Q values of one α cannot disagree).
+    error (Q values of one α cannot disagree). Each row is checked first
+    (:func:`_checked_row`).
     """
     table: Table = {}
-    origin: dict[Situation, Situation] = {}
-    for sigma, row in rows:
-        if not isinstance(sigma, Situation):
-            raise fail(f"a key must be a Situation, found {type(sigma).__name__}")
-        constants = sigma.constants
-        if any(not is_variable(c) for c in constants):
-            raise fail(f"abstract situation {sigma} has constants: {', '.join(constants)}")
-        canon = abstract(sigma)
+    origin: dict[Situation, str] = {}
+    for name, sigma, row in rows:
+        canon = _checked_row(name, sigma, row, fail, vocabulary)
         if canon in table:
-            raise fail(f"situations {origin[canon]} and {sigma} are the same abstract situation")
-        origin[canon] = sigma
+            raise fail(f"rows {origin[canon]!r} and {name!r} are the same abstract situation")
+        origin[canon] = name
         out: dict[Atom, float] = {}
         names: dict[Atom, Atom] = {}
         for alpha, value in row.items():
-            if not isinstance(alpha, Atom):
-                raise fail(f"in {sigma}: a behavior must be an Atom, found {alpha!r}")
-            if any(not is_variable(a) for a in alpha.args):
-                raise fail(f"in {sigma}: abstract behavior {alpha} has constants")
             key = abstract_behavior(alpha, sigma)
             if key in out and not merge:
-                raise fail(f"in {sigma}: {names[key]} and {alpha} are the same abstract behavior")
+                raise fail(f"row {name!r}: {names[key]} and {alpha} are the same abstract behavior")
             names.setdefault(key, alpha)
             out[key] = out.get(key, 0.0) + float(value)
         table[canon] = dict(sorted(out.items(), key=lambda kv: str(kv[0])))
     return dict(sorted(table.items(), key=lambda kv: str(kv[0])))
+
+
+def _items(table: Mapping[Situation, Mapping[Atom, float]]) -> list[Row]:
+    return [(str(sigma), sigma, row) for sigma, row in table.items()]
 
 
 def _normalized(table: Table, fail: Callable[[str], Exception]) -> Table:
@@ -189,13 +253,13 @@ def _normalized(table: Table, fail: Callable[[str], Exception]) -> Table:
     return out
 
 
-def _parse_rows(
-    body: Mapping[str, Any], path: Path, what: str
-) -> list[tuple[Situation, dict[Atom, float]]]:
+def _parse_rows(body: Mapping[str, Any], path: Path, what: str) -> list[Row]:
     def fail(problem: str) -> PolicyFormatError:
         return PolicyFormatError(f"{path}: {problem}")
 
-    rows: list[tuple[Situation, dict[Atom, float]]] = []
+    if not body:
+        raise fail("no rows (a table without any situation would act at random)")
+    rows: list[Row] = []
     for key, row in body.items():
         try:
             sigma = Situation.parse(key)
@@ -211,7 +275,7 @@ def _parse_rows(
                 msg = str(exc).splitlines()[0]
                 raise fail(f"situation {key!r}: behavior {text!r}: {msg}") from None
             parsed[alpha] = check_number(value, f"{what} of {text!r} in {key!r}", path)
-        rows.append((sigma, parsed))
+        rows.append((key, sigma, parsed))
     return rows
 
 
@@ -239,21 +303,25 @@ class AbstractPolicy(_Sampling):
         table: ``{σ: {α: p}}`` over abstract situations (no constants); each row sums
             to 1. Keys are renamed canonically, so any variable names work.
         metadata: free JSON-serializable data kept in the file (e.g. the config).
+        vocabulary: when given, every predicate and behavior must be one of its.
 
     Raises:
         ValueError: a key with constants, a probability outside [0, 1], a row that is
-            empty or does not sum to 1.
+            empty or does not sum to 1, a behavior variable its situation lacks, an
+            unknown name.
     """
 
     def __init__(
         self,
         table: Mapping[Situation, Mapping[Atom, float]],
         metadata: Mapping[str, Any] | None = None,
+        vocabulary: Vocabulary | None = None,
     ) -> None:
         def fail(problem: str) -> ValueError:
             return ValueError(f"abstract policy: {problem}")
 
-        self._table = _normalized(_canonical(table.items(), fail, merge=True), fail)
+        canonical = _canonical(_items(table), fail, merge=True, vocabulary=vocabulary)
+        self._table = _normalized(canonical, fail)
         self.metadata: dict[str, Any] = dict(metadata or {})
 
     @property
@@ -316,13 +384,20 @@ class AbstractPolicy(_Sampling):
         return write_json_atomic(path, payload)
 
     @classmethod
-    def load(cls, path: str | os.PathLike[str]) -> AbstractPolicy:
+    def load(
+        cls, path: str | os.PathLike[str], vocabulary: Vocabulary | None = None
+    ) -> AbstractPolicy:
         """Read a file written by :meth:`save`.
+
+        Args:
+            path: the file.
+            vocabulary: the task's vocabulary; rows naming anything else are refused.
+                Without it only the names' form is checked.
 
         Raises:
             FileNotFoundError: no such file.
-            PolicyFormatError: malformed content or a newer format version; the
-                message names the file and the problem.
+            PolicyFormatError: an unreadable file, malformed content or a newer
+                format version; the message names the file, the row and the problem.
         """
         path = Path(path)
         body, metadata = read_versioned(path, POLICY_FORMAT, POLICY_VERSION, "policy")
@@ -332,7 +407,8 @@ class AbstractPolicy(_Sampling):
             return PolicyFormatError(f"{path}: {problem}")
 
         policy = cls.__new__(cls)
-        policy._table = _normalized(_canonical(rows, fail, merge=True), fail)
+        canonical = _canonical(rows, fail, merge=True, vocabulary=vocabulary)
+        policy._table = _normalized(canonical, fail)
         policy.metadata = metadata
         return policy
 
@@ -347,7 +423,7 @@ def save_q_abstract(
     def fail(problem: str) -> ValueError:
         return ValueError(f"Q_ab: {problem}")
 
-    table = _canonical(q_abstract.items(), fail, merge=False)
+    table = _canonical(_items(q_abstract), fail, merge=False)
     for sigma, row in table.items():
         for alpha, value in row.items():
             if not math.isfinite(value):
@@ -361,25 +437,35 @@ def save_q_abstract(
     return write_json_atomic(path, payload)
 
 
-def load_q_abstract(path: str | os.PathLike[str]) -> Table:
-    """Read a file written by :func:`save_q_abstract` as ``{σ: {α: value}}``.
-
-    Raises:
-        FileNotFoundError: no such file.
-        PolicyFormatError: malformed content or a newer format version.
-    """
+def read_q_abstract(
+    path: str | os.PathLike[str], vocabulary: Vocabulary | None = None
+) -> tuple[Table, dict[str, Any]]:
+    """:func:`load_q_abstract` with the file's metadata."""
     path = Path(path)
-    body, _ = read_versioned(path, Q_ABSTRACT_FORMAT, Q_ABSTRACT_VERSION, "q_abstract")
+    body, metadata = read_versioned(path, Q_ABSTRACT_FORMAT, Q_ABSTRACT_VERSION, "q_abstract")
     rows = _parse_rows(body, path, "value")
 
     def fail(problem: str) -> PolicyFormatError:
         return PolicyFormatError(f"{path}: {problem}")
 
-    return _canonical(rows, fail, merge=False)
+    return _canonical(rows, fail, merge=False, vocabulary=vocabulary), metadata
+
+
+def load_q_abstract(path: str | os.PathLike[str], vocabulary: Vocabulary | None = None) -> Table:
+    """Read a file written by :func:`save_q_abstract` as ``{σ: {α: value}}``.
+
+    The rows are checked as :meth:`AbstractPolicy.load` checks them.
+
+    Raises:
+        FileNotFoundError: no such file.
+        PolicyFormatError: an unreadable file, malformed content or a newer format
+            version.
+    """
+    return read_q_abstract(path, vocabulary)[0]
 
 
 # ---------------------------------------------------------------------------
-# PaperPolicy
+# RulePolicy
 
 
 @dataclass(frozen=True, slots=True)
@@ -397,33 +483,8 @@ class Rule:
         return f"{self.pattern} -> {self.behavior}"
 
 
-#: The generic abstract policy of the paper's case study (§3), first matching rule
-#: wins. Rules marked "paper" are stated in the paper; the others are ours, so that
-#: the robot can backtrack and finish in any house.
-PAPER_RULES: tuple[Rule, ...] = (
-    # paper, situation 3: at an unvisited door, the next place in view.
-    Rule.parse("seeNonVisitedDoor(Y) ∧ seeNextPlace(Z)", "goToNextPlace(Z)"),
-    # paper, situation 2: an unvisited door in view.
-    Rule.parse("seeNonVisitedDoor(Y)", "goToDoor(Y)"),
-    # paper, situation 4: nothing seen in a new place yet. After the rules above, so
-    # that a place whose exploration found no object is left through its doors
-    # (the door atoms appear once it has been explored).
-    Rule.parse("inUnknownRoom()", "exploration()"),
-    # paper, situation 1 (and ours: doors known but no unvisited one in view).
-    Rule.parse("notAllDoorsVisited()", "findDoor()"),
-    # ours: every door of this place was used; backtrack through one.
-    Rule.parse("allDoorsVisited() ∧ seeNextPlace(Z)", "goToNextPlace(Z)"),
-    Rule.parse("allDoorsVisited() ∧ seeVisitedDoor(Y)", "goToDoor(Y)"),
-    Rule.parse("allDoorsVisited()", "findDoor()"),
-    # ours: a room whose doors are not described (e.g. right after entering).
-    Rule.parse("seeNextPlace(Z)", "goToNextPlace(Z)"),
-    Rule.parse("seeVisitedDoor(Y)", "goToDoor(Y)"),
-    Rule.parse("seeNoDoors()", "findDoor()"),
-)
-
-
-class PaperPolicy(_Sampling):
-    """The paper's hand-written generic abstract policy as ordered rules.
+class RulePolicy(_Sampling):
+    """A hand-written generic abstract policy as ordered rules (the paper's form).
 
     The first rule whose pattern matches the situation (:func:`match`) and yields at
     least one valid ground behavior decides; its groundings share the probability
@@ -431,14 +492,36 @@ class PaperPolicy(_Sampling):
     applies, every valid behavior is equally likely.
 
     Args:
-        rules: the ordered rules; :data:`PAPER_RULES` by default.
+        rules: the ordered rules.
+        vocabulary: when given, every rule must use only its names.
+
+    Raises:
+        ValueError: a rule naming something the vocabulary does not know, or whose
+            behavior has a variable its pattern does not bind.
+
+    >>> policy = RulePolicy([Rule.parse("holding(X) ∧ clear(Y)", "stack(X, Y)")])
+    >>> s = Situation.parse("holding(a) ∧ clear(b) ∧ clear(c)")
+    >>> valid = [Atom.parse(b) for b in ("stack(a, b)", "stack(a, c)", "putDown(a)")]
+    >>> {str(b): p for b, p in policy.probabilities(s, valid).items()}
+    {'putDown(a)': 0.0, 'stack(a, b)': 0.5, 'stack(a, c)': 0.5}
     """
 
-    def __init__(self, rules: Sequence[Rule] = PAPER_RULES) -> None:
+    def __init__(self, rules: Sequence[Rule], vocabulary: Vocabulary | None = None) -> None:
         self.rules: tuple[Rule, ...] = tuple(rules)
+        for rule in self.rules:
+            bound = {t for a in rule.pattern.atoms for t in a.args}
+            free = sorted({a for a in rule.behavior.args if is_variable(a)} - bound)
+            if free:
+                raise ValueError(f"rule {rule}: {', '.join(free)} is not bound by the pattern")
+            if vocabulary is not None:
+                try:
+                    vocabulary.check_situation(rule.pattern)
+                    vocabulary.check_behavior(rule.behavior)
+                except ValueError as exc:
+                    raise ValueError(f"rule {rule}: {exc}") from None
 
     def __repr__(self) -> str:
-        return f"PaperPolicy({len(self.rules)} rules)"
+        return f"{type(self).__name__}({len(self.rules)} rules)"
 
     def decide(
         self, situation: Situation, valid_behaviors: Sequence[Atom] | None = None
@@ -488,7 +571,7 @@ class PaperPolicy(_Sampling):
                 continue
             alphas = [abstract_behavior(b, sigma) for b in decided[1]]
             table[sigma] = {a: alphas.count(a) / len(alphas) for a in set(alphas)}
-        return AbstractPolicy(table, metadata={"source": "PaperPolicy"})
+        return AbstractPolicy(table, metadata={"source": type(self).__name__})
 
 
 class RandomPolicy(_Sampling):

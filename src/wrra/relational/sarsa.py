@@ -31,24 +31,28 @@ from __future__ import annotations
 
 import math
 import os
+import uuid
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
 
-from wrra.errors import ConfigError
+from wrra.errors import ConfigError, PolicyFormatError
 from wrra.relational.abstraction import abstract, abstract_behavior
 from wrra.relational.config import SarsaConfig
 from wrra.relational.interning import Choices, Interner, pack
 from wrra.relational.logic import Atom, Situation
 from wrra.relational.policy import (
+    RUN_ID,
     AbstractPolicy,
     AbstractPolicyLike,
     _canonical,
-    load_q_abstract,
+    _items,
+    read_q_abstract,
     save_q_abstract,
 )
 from wrra.relational.records import EpisodeRecord
+from wrra.relational.vocabulary import Vocabulary
 
 __all__ = ["TwoLevelSarsa"]
 
@@ -70,8 +74,9 @@ class TwoLevelSarsa:
     Args:
         config: the settings; defaults when omitted.
         abstract_policy: a starting abstract policy π_0 (an :class:`AbstractPolicy`
-            loaded from a source task, or :class:`PaperPolicy`); blended with the
-            learned π_ab as described in the module docstring.
+            loaded from a source task, or a :class:`RulePolicy` such as the paper's
+            rules); blended with the learned π_ab as described in the module
+            docstring.
         q_abstract: a starting Q_ab ``{σ: {α: value}}`` (e.g. from
             ``load_q_abstract``).
 
@@ -81,9 +86,9 @@ class TwoLevelSarsa:
 
     Example:
         >>> agent = TwoLevelSarsa(SarsaConfig(seed=1))
-        >>> s = Situation.parse("inRoom(kitchen) ∧ seeNonVisitedDoor(d1)")
-        >>> str(agent.act(s, [Atom.parse("goToDoor(d1)")]))
-        'goToDoor(d1)'
+        >>> s = Situation.parse("holding(a) ∧ clear(b)")
+        >>> str(agent.act(s, [Atom.parse("stack(a, b)")]))
+        'stack(a, b)'
         >>> agent.last_level
         'abstract'
     """
@@ -139,22 +144,43 @@ class TwoLevelSarsa:
         config: SarsaConfig | None,
         policy_path: str | os.PathLike[str],
         q_abstract_path: str | os.PathLike[str] | None = None,
+        *,
+        vocabulary: Vocabulary | None = None,
     ) -> TwoLevelSarsa:
         """A learner for a new task: the saved π_ab (and optionally Q_ab) as its start,
         an empty ground table.
 
+        The two files must come from one :meth:`save` (the same ``run_id`` in their
+        metadata), so a policy and a value table of different runs are never mixed.
+
+        Args:
+            config: the learner's settings.
+            policy_path: a policy file written by :meth:`save`.
+            q_abstract_path: its Q_ab file, optional.
+            vocabulary: the task's vocabulary; rows naming anything else are refused.
+
         Raises:
-            FileNotFoundError, PolicyFormatError: a missing or malformed file.
+            FileNotFoundError: a missing file.
+            PolicyFormatError: a malformed file, or files of different runs.
         """
-        policy = AbstractPolicy.load(policy_path)
-        q_ab = load_q_abstract(q_abstract_path) if q_abstract_path is not None else None
+        policy = AbstractPolicy.load(policy_path, vocabulary=vocabulary)
+        q_ab = None
+        if q_abstract_path is not None:
+            q_ab, q_meta = read_q_abstract(q_abstract_path, vocabulary=vocabulary)
+            policy_run, q_run = policy.metadata.get(RUN_ID), q_meta.get(RUN_ID)
+            if policy_run != q_run:
+                raise PolicyFormatError(
+                    f"{q_abstract_path}: saved by run {q_run or '(none)'}, but {policy_path} "
+                    f"by run {policy_run or '(none)'}; a policy and a Q_ab file must be "
+                    "saved together"
+                )
         return cls(config, abstract_policy=policy, q_abstract=q_ab)
 
     def _load_q_abstract(self, table: Mapping[Situation, Mapping[Atom, float]]) -> None:
         def fail(problem: str) -> ValueError:
             return ValueError(f"q_abstract: {problem}")
 
-        for sigma, row in _canonical(table.items(), fail, merge=False).items():
+        for sigma, row in _canonical(_items(table), fail, merge=False).items():
             sid = self.interner.abstract_situation_id(sigma)
             for alpha, value in row.items():
                 if not math.isfinite(value):
@@ -618,11 +644,25 @@ class TwoLevelSarsa:
 
     def save(
         self, policy_path: str | os.PathLike[str], q_abstract_path: str | os.PathLike[str]
-    ) -> None:
-        """Save π_ab and Q_ab (the files :meth:`from_transfer` reads)."""
-        meta = {"episodes": self.episodes_done, "config": self.config.to_dict()}
-        self.abstract_policy().save(policy_path)
+    ) -> str:
+        """Save π_ab and Q_ab (the files :meth:`from_transfer` reads) as one unit.
+
+        Both files get the same fresh ``run_id`` in their metadata, and
+        :meth:`from_transfer` refuses two files whose ids differ, so a save that
+        stopped between the two files cannot pass for a whole one. Each file is
+        written atomically (no temporary file is left, the umask is respected).
+
+        Returns:
+            The run id.
+        """
+        run_id = uuid.uuid4().hex
+        meta = {RUN_ID: run_id, "episodes": self.episodes_done, "config": self.config.to_dict()}
+        policy = self.abstract_policy()
+        policy.metadata[RUN_ID] = run_id
+        # Q_ab first: a policy file is never newer than the table it was saved with.
         save_q_abstract(self.q_abstract_table(), q_abstract_path, metadata=meta)
+        policy.save(policy_path)
+        return run_id
 
     @property
     def sizes(self) -> dict[str, int]:
