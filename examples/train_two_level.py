@@ -12,6 +12,7 @@ from pathlib import Path
 import gymnasium
 
 import wrra  # noqa: F401  (registers the wrra/... ids)
+from wrra.navigation import NAVIGATION
 from wrra.relational import SarsaConfig, TwoLevelSarsa
 
 
@@ -35,12 +36,14 @@ def main(argv: list[str] | None = None) -> dict[str, float]:
     print(f"source: success {success_rate(records[-10:]):.2f} over the last 10 episodes")
 
     # 2. Keep only the stochastic abstract policy (and Q_ab): it names no room or door.
+    #    Both files carry one run id, so a policy is never paired with another run's Q_ab.
     agent.save(out / "policy.json", out / "q_abstract.json")
 
-    # 3. A new house from the evaluation family: the ground table starts empty.
+    # 3. A new house from the evaluation family: the ground table starts empty. The
+    #    vocabulary makes loading refuse rows that name anything the task does not know.
     target = gymnasium.make("wrra/HouseEval-v0")
     transferred = TwoLevelSarsa.from_transfer(
-        SarsaConfig(seed=1), out / "policy.json", out / "q_abstract.json"
+        SarsaConfig(seed=1), out / "policy.json", out / "q_abstract.json", vocabulary=NAVIGATION
     )
     scratch = TwoLevelSarsa(SarsaConfig(seed=1))
     seeds = [1000 + i for i in range(args.target_episodes)]
