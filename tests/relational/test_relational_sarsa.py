@@ -17,6 +17,7 @@ from wrra.relational import (
     SarsaConfig,
     Situation,
     TwoLevelSarsa,
+    abstract,
 )
 
 P = Situation.parse
@@ -315,3 +316,49 @@ def test_construction_errors() -> None:
         TwoLevelSarsa(abstract_policy=object())  # type: ignore[arg-type]
     with pytest.raises(RuntimeError, match="begin"):
         TwoLevelSarsa().observe(0.0, A_SIT, [FIND], False)
+
+
+# --- one policy function ----------------------------------------------------------
+
+
+@pytest.mark.parametrize("grounding", ["uniform", "ground_values"])
+def test_acting_samples_the_distribution_that_probabilities_reports(grounding: str) -> None:
+    agent = TwoLevelSarsa(SarsaConfig(kappa=2.0, epsilon=0.3, grounding=grounding, seed=5))
+    agent.learn(house_env("c1", "c2", "p1"), 5, progress=False)
+    s1 = house_env("c1", "c2", "p1").situations["s1"]
+    valid = sorted(house_env("c1", "c2", "p1").transitions["s1"], key=str)
+    expected = agent.probabilities(s1, valid)
+    assert sum(expected.values()) == pytest.approx(1.0)
+    assert len({round(p, 6) for p in expected.values()}) > 1  # not uniform
+    n = 20_000
+    counts = {b: 0 for b in valid}
+    for _ in range(n):
+        counts[agent.act(s1, valid)] += 1
+    for b in valid:
+        p = expected[b]
+        assert abs(counts[b] / n - p) < 4 * math.sqrt(p * (1 - p) / n) + 1e-9
+
+
+def test_decision_levels_and_greedy_acting() -> None:
+    q = {SIGMA_DOORS: {A("goToDoor(Y)"): 1.0, FIND: 0.0}}
+    agent = TwoLevelSarsa(SarsaConfig(kappa=math.inf), q_abstract=q)
+    decision = agent.decide(DOORS, DOOR_VALID, greedy=True)
+    assert decision.abstract_weight == 1.0
+    assert decision.from_abstract == {FIND: 0.0, DOOR_VALID[1]: 0.5, DOOR_VALID[2]: 0.5}
+    assert decision.probabilities() == decision.from_abstract
+    ground = TwoLevelSarsa(SarsaConfig(kappa=0.0, epsilon=0.3)).decide(DOORS, DOOR_VALID)
+    assert ground.abstract_weight == 0.0
+    assert ground.probabilities() == pytest.approx(dict.fromkeys(DOOR_VALID, 1 / 3))
+
+
+def test_exported_policy_counts_the_visits_of_each_abstract_situation() -> None:
+    agent = TwoLevelSarsa(SarsaConfig(seed=0))
+    env = house_env("c1", "c2", "p1")
+    agent.learn(env, 10, progress=False)
+    visits = agent.abstract_policy().metadata["visits"]
+    by_sigma: dict[str, int] = {}
+    for name, s in env.situations.items():
+        if name in ("s0", "s1", "s2"):
+            key = str(abstract(s))
+            by_sigma[key] = by_sigma.get(key, 0) + agent.visits(s)
+    assert visits == by_sigma and sum(visits.values()) > 10

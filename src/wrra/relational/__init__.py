@@ -17,7 +17,6 @@ from wrra.relational.abstraction import (
     match,
 )
 from wrra.relational.config import SarsaConfig
-from wrra.relational.interning import Choices, Interner
 from wrra.relational.logic import Atom, Situation, declare_order, is_variable
 from wrra.relational.policy import (
     AbstractPolicy,
@@ -29,7 +28,7 @@ from wrra.relational.policy import (
     save_q_abstract,
 )
 from wrra.relational.records import EpisodeRecord
-from wrra.relational.sarsa import TwoLevelSarsa
+from wrra.relational.sarsa import Decision, TwoLevelSarsa
 from wrra.relational.spaces import BehaviorSpace, SituationSpace
 from wrra.relational.vocabulary import Symbol, Vocabulary
 from wrra.relational.wrappers import AbstractSituations
@@ -41,9 +40,8 @@ __all__ = [
     "AbstractionError",
     "Atom",
     "BehaviorSpace",
-    "Choices",
+    "Decision",
     "EpisodeRecord",
-    "Interner",
     "Policy",
     "RandomPolicy",
     "Rule",

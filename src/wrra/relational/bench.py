@@ -6,7 +6,11 @@ updating the tables:
 
 - reference: a plain pure-Python SARSA step, ε-greedy on a dict keyed by
   ``(frozenset of atoms, behavior)``;
-- ``TwoLevelSarsa`` (interned keys), with both levels and with ``use_abstract=False``.
+- ``TwoLevelSarsa`` (plain dict tables), with both levels and with ``use_abstract=False``.
+
+The learner's budget is a share of the env's cost: one ``HouseEnv.step`` runs a whole
+behavior (milliseconds of physics and perception), and the learner should stay under
+5% of it.
 
 The stream is replayed twice per measurement, once to warm the tables, once timed;
 the best of ``repeat`` timings is kept. "Fresh" replays hand over new Situation and

@@ -20,11 +20,17 @@ Our choices, where the papers leave details open (all in :class:`SarsaConfig`):
   (transfer_kappa + m(σ)), m(σ) counting abstract updates at σ in this learner.
 - Grounding is uniform among the valid groundings or by the best Q_g.
 - Greedy acting (``act(..., greedy=True)``, ``evaluate``) uses π_ab's most likely
-  α when kappa / (kappa + n(s)) >= 1/2, else argmax Q_g; ties are broken at random.
+  α when kappa / (kappa + n(s)) >= 1/2, else argmax Q_g; ties share the mass.
 - Truncation bootstraps from the action the policy would take next (a time limit
   is not a terminal state); termination does not bootstrap.
-- ε decays per episode; ties and samples use the learner's seeded generator over
+- ε decays per episode; every draw uses the learner's seeded generator over
   behaviors sorted by str.
+
+The module reads top to bottom: the tables are plain dicts keyed by (situation,
+behavior); :meth:`TwoLevelSarsa.decide` is the one policy function, which acting
+(:meth:`~TwoLevelSarsa.act`, learning) samples from and
+:meth:`~TwoLevelSarsa.probabilities` reports; then the SARSA update, the episode
+loop and the export of π_ab and Q_ab.
 """
 
 from __future__ import annotations
@@ -33,6 +39,8 @@ import math
 import os
 import uuid
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -40,7 +48,6 @@ import numpy as np
 from wrra.errors import ConfigError, PolicyFormatError
 from wrra.relational.abstraction import abstract, abstract_behavior
 from wrra.relational.config import SarsaConfig
-from wrra.relational.interning import Choices, Interner, pack
 from wrra.relational.logic import Atom, Situation
 from wrra.relational.policy import (
     RUN_ID,
@@ -54,9 +61,43 @@ from wrra.relational.policy import (
 from wrra.relational.records import EpisodeRecord
 from wrra.relational.vocabulary import Vocabulary
 
-__all__ = ["TwoLevelSarsa"]
+__all__ = ["Decision", "TwoLevelSarsa"]
 
-_BUFFER = 4096
+Key = tuple[Situation, Atom]
+Distribution = dict[Atom, float]
+
+
+# ---------------------------------------------------------------------------
+# what a situation offers, computed once per (situation, valid behaviors)
+
+
+@dataclass(frozen=True, slots=True)
+class _Options:
+    """The valid behaviors of s (sorted by str), σ = φ(s) and the valid abstract
+    behaviors, each with its valid groundings."""
+
+    sigma: Situation
+    behaviors: tuple[Atom, ...]
+    groups: dict[Atom, tuple[Atom, ...]]  # α -> its valid groundings, α sorted by str
+    abstract_of: dict[Atom, Atom]  # a -> α
+
+
+@lru_cache(maxsize=65536)
+def _options(situation: Situation, valid: tuple[Atom, ...]) -> _Options:
+    if not isinstance(situation, Situation):
+        raise TypeError(f"expected a Situation, got {type(situation).__name__}")
+    for b in valid:
+        if not isinstance(b, Atom):
+            raise TypeError(f"valid behaviors are Atoms, got {b!r} in {situation}")
+    if not valid:
+        raise ValueError(f"no valid behavior in {situation}")
+    behaviors = tuple(sorted(set(valid), key=str))
+    groups: dict[Atom, list[Atom]] = {}
+    for b in behaviors:
+        groups.setdefault(abstract_behavior(b, situation), []).append(b)
+    ordered = {a: tuple(groups[a]) for a in sorted(groups, key=str)}
+    abstract_of = {b: alpha for alpha, members in ordered.items() for b in members}
+    return _Options(abstract(situation), behaviors, ordered, abstract_of)
 
 
 def _ratio(kappa: float, n: int) -> float:
@@ -66,6 +107,53 @@ def _ratio(kappa: float, n: int) -> float:
     if kappa == math.inf:
         return 1.0
     return kappa / (kappa + n)
+
+
+def _uniform_over_best(values: Mapping[Atom, float]) -> Distribution:
+    best = max(values.values())
+    share = 1.0 / sum(v == best for v in values.values())
+    return {a: (share if v == best else 0.0) for a, v in values.items()}
+
+
+# ---------------------------------------------------------------------------
+# the policy at one situation
+
+
+@dataclass(frozen=True, slots=True)
+class Decision:
+    """How the learner acts in one situation: with probability ``abstract_weight``
+    π_ab chooses (``from_abstract``, over ground behaviors: α's probability split
+    over its groundings), else Q_g does (``from_ground``).
+
+    Both distributions are over the valid behaviors, sorted by str.
+    """
+
+    abstract_weight: float
+    from_abstract: Distribution
+    from_ground: Distribution
+
+    def probabilities(self) -> Distribution:
+        """The mixture: P(a | s)."""
+        w = self.abstract_weight
+        return {
+            a: w * self.from_abstract.get(a, 0.0) + (1.0 - w) * p
+            for a, p in self.from_ground.items()
+        }
+
+
+def _draw(distribution: Distribution, u: float) -> Atom:
+    """The behavior at ``u`` in [0, 1) of the cumulative distribution (str order)."""
+    total = 0.0
+    last = None
+    for behavior, p in distribution.items():
+        if p <= 0.0:
+            continue
+        total += p
+        last = behavior
+        if u < total:
+            return behavior
+    assert last is not None
+    return last  # rounding left u just above the total
 
 
 class TwoLevelSarsa:
@@ -111,26 +199,20 @@ class TwoLevelSarsa:
             raise TypeError(
                 f"abstract_policy needs abstract_probabilities(); got {abstract_policy!r}"
             )
-        self.interner = Interner()
-        self._qg: dict[int, float] = {}
-        self._qab: dict[int, float] = {}
-        self._visits: dict[int, int] = {}
-        self._ab_updates: dict[int, int] = {}
-        self._prior = abstract_policy
-        self._prior_rows: dict[int, tuple[float, ...] | None] = {}
+        self.q_ground: dict[Key, float] = {}
+        """Q_g(s, a) of the pairs updated so far (others are ``config.q_init``)."""
+        self.q_abstract: dict[Key, float] = {}
+        """Q_ab(σ, α) of the pairs updated or loaded (others are ``q_abstract_init``)."""
+        self.n_visits: dict[Situation, int] = {}
+        """n(s): actions chosen in s while learning."""
+        self.n_abstract_updates: dict[Situation, int] = {}
+        """m(σ): updates of Q_ab at σ in this learner."""
+        self.prior = abstract_policy
+        self._prior_rows: dict[tuple[Situation, tuple[Atom, ...]], Distribution | None] = {}
+        self._met: dict[tuple[Situation, tuple[Atom, ...]], None] = {}  # ordered set
         self._rng = np.random.default_rng(config.seed)
-        self._buf: list[float] = []
-        self._pos = 0
         self._epsilon = config.epsilon
-        # Hot-path copies of the (frozen) config: attribute lookups cost per step.
-        self._alpha = config.alpha
-        self._alpha_abstract = config.alpha_abstract
-        self._gamma = config.gamma
-        self._q_init = config.q_init
-        self._q_abstract_init = config.q_abstract_init
-        self._kappa = config.kappa
-        self._use_abstract = config.use_abstract
-        self._current: tuple[Choices, int] | None = None
+        self._current: tuple[Situation, _Options, Atom] | None = None
         self._trace: list[tuple[Atom, bool]] = []
         self.episodes_done = 0
         self.last_level: str | None = None
@@ -181,135 +263,116 @@ class TwoLevelSarsa:
             return ValueError(f"q_abstract: {problem}")
 
         for sigma, row in _canonical(_items(table), fail, merge=False).items():
-            sid = self.interner.abstract_situation_id(sigma)
             for alpha, value in row.items():
                 if not math.isfinite(value):
                     raise fail(f"{sigma}: value of {alpha} is {value!r}")
-                self._qab[pack(sid, self.interner.abstract_behavior_id(alpha))] = value
+                self.q_abstract[sigma, alpha] = value
 
-    # randomness -----------------------------------------------------------
-    def _u(self) -> float:
-        pos = self._pos
-        if pos == len(self._buf):
-            # Batches: one numpy call per 4096 draws instead of one per draw.
-            self._buf = self._rng.random(_BUFFER).tolist()
-            pos = 0
-        self._pos = pos + 1
-        return self._buf[pos]
+    # the policy -----------------------------------------------------------
+    def _prior_row(self, situation: Situation, options: _Options) -> Distribution | None:
+        """π_0(φ(s), ·) over the valid abstract behaviors, or None (no opinion)."""
+        key = (situation, options.behaviors)
+        if key not in self._prior_rows:
+            row = None
+            if self.prior is not None:
+                probs = self.prior.abstract_probabilities(situation, options.behaviors)
+                if probs is not None:
+                    mass = {a: float(probs.get(a, 0.0)) for a in options.groups}
+                    total = sum(mass.values())
+                    row = {a: p / total for a, p in mass.items()} if total > 0 else None
+            self._prior_rows[key] = row
+        return self._prior_rows[key]
 
-    def _pick(self, values: Sequence[float]) -> int:
-        """Index of the maximum, ties broken uniformly."""
-        best = max(values)
-        ties = [i for i, v in enumerate(values) if v == best]
-        return ties[0] if len(ties) == 1 else ties[int(self._u() * len(ties))]
-
-    # policies -------------------------------------------------------------
-    def _prior_row(self, c: Choices) -> tuple[float, ...] | None:
-        try:
-            return self._prior_rows[c.index]
-        except KeyError:
-            pass
-        row = None
-        if self._prior is not None:
-            situation = self.interner.situation(c.situation_id)
-            probs = self._prior.abstract_probabilities(situation, c.behaviors)
-            if probs is not None:
-                row = tuple(float(probs.get(a, 0.0)) for a in c.abstract_behaviors)
-                total = sum(row)
-                row = tuple(p / total for p in row) if total > 0 else None
-        self._prior_rows[c.index] = row
-        return row
-
-    def _learned_pi(self, keys: Sequence[int]) -> list[float]:
+    def _learned_pi(self, sigma: Situation, alphas: Sequence[Atom]) -> Distribution:
+        """π_Q(σ, ·) from Q_ab: softmax or ε-soft over ``alphas``."""
         cfg = self.config
-        init = cfg.q_abstract_init
-        qab = self._qab
-        qs = [qab.get(k, init) for k in keys]
+        qs = {a: self.q_abstract.get((sigma, a), cfg.q_abstract_init) for a in alphas}
+        top = max(qs.values())
         if cfg.policy_form == "softmax":
-            top = max(qs)
-            t = cfg.temperature
-            e = [math.exp((q - top) / t) for q in qs]
-            total = sum(e)
-            return [x / total for x in e]
-        top = max(qs)
-        greedy = [q == top for q in qs]
-        n_top = sum(greedy)
-        eps = cfg.abstract_epsilon
-        base = eps / len(qs)
-        return [base + (1.0 - eps) / n_top if g else base for g in greedy]
+            e = {a: math.exp((q - top) / cfg.temperature) for a, q in qs.items()}
+            total = sum(e.values())
+            return {a: x / total for a, x in e.items()}
+        n_top = sum(q == top for q in qs.values())
+        base = cfg.abstract_epsilon / len(qs)
+        return {
+            a: base + (1.0 - cfg.abstract_epsilon) / n_top if q == top else base
+            for a, q in qs.items()
+        }
 
-    def _pi(self, c: Choices) -> list[float]:
-        """π_ab(σ, ·) over ``c.abstract_behaviors``."""
-        probs = self._learned_pi(c.abstract_keys)
-        if self._prior is not None:
-            row = self._prior_row(c)
-            if row is not None:
-                beta = _ratio(self.config.transfer_kappa, self._ab_updates.get(c.abstract_id, 0))
-                probs = [beta * r + (1.0 - beta) * p for r, p in zip(row, probs, strict=True)]
-        return probs
+    def abstract_pi(self, situation: Situation, valid_behaviors: Sequence[Atom]) -> Distribution:
+        """π_ab(φ(s), ·) over the valid abstract behaviors: π_Q blended with π_0."""
+        options = _options(situation, tuple(valid_behaviors))
+        pi = self._learned_pi(options.sigma, list(options.groups))
+        prior = self._prior_row(situation, options)
+        if prior is not None:
+            m = self.n_abstract_updates.get(options.sigma, 0)
+            beta = _ratio(self.config.transfer_kappa, m)
+            pi = {a: beta * prior[a] + (1.0 - beta) * p for a, p in pi.items()}
+        return pi
 
-    def _choose_ground(self, c: Choices, greedy: bool) -> int:
-        keys = c.keys
-        n = len(keys)
-        eps = self._epsilon
-        if not greedy and eps > 0.0 and self._u() < eps:
-            return int(self._u() * n)
-        if n == 1:
-            return 0
-        get = self._qg.get
-        init = self._q_init
-        # One pass for the maximum; ties (common while Q_g is young) get a second.
-        best = get(keys[0], init)
-        pos = 0
-        tied = False
-        for i in range(1, n):
-            v = get(keys[i], init)
-            if v > best:
-                best, pos, tied = v, i, False
-            elif v == best:
-                tied = True
-        if not tied:
-            return pos
-        ties = [i for i in range(n) if get(keys[i], init) == best]
-        return ties[int(self._u() * len(ties))]
+    def decide(
+        self, situation: Situation, valid_behaviors: Sequence[Atom], greedy: bool = False
+    ) -> Decision:
+        """The policy in ``situation``: which level acts how often, and how each acts.
 
-    def _choose_abstract(self, c: Choices, greedy: bool) -> int:
-        probs = self._pi(c)
+        Acting samples from it, :meth:`probabilities` reports its mixture.
+
+        Raises:
+            ValueError: no valid behavior.
+            TypeError: ``situation`` is not a Situation or a behavior not an Atom.
+        """
+        cfg = self.config
+        options = _options(situation, tuple(valid_behaviors))
+        self._met[situation, options.behaviors] = None
+        q_g = {a: self.q_ground.get((situation, a), cfg.q_init) for a in options.behaviors}
+
+        # Q_g: greedy, or ε-greedy (ε spread uniformly, the rest on the best).
+        from_ground = _uniform_over_best(q_g)
+        if not greedy:
+            eps = self._epsilon
+            n = len(q_g)
+            from_ground = {a: eps / n + (1.0 - eps) * p for a, p in from_ground.items()}
+
+        # The level: π_ab with weight kappa / (kappa + n(s)); greedy: whichever weighs more.
+        weight = 0.0
+        if cfg.use_abstract:
+            weight = _ratio(cfg.kappa, self.n_visits.get(situation, 0))
+            if greedy:
+                weight = 1.0 if weight >= 0.5 and cfg.kappa > 0.0 else 0.0
+        if weight == 0.0:
+            return Decision(0.0, {}, from_ground)
+
+        # π_ab over abstract behaviors (greedy: its most likely ones), then grounding.
+        pi = self.abstract_pi(situation, options.behaviors)
         if greedy:
-            j = self._pick(probs)
-        else:
-            u = self._u()
-            j = len(probs) - 1
-            acc = 0.0
-            for i, p in enumerate(probs):
-                acc += p
-                if u < acc:
-                    j = i
-                    break
-        group = c.groups[j]
-        if len(group) == 1:
-            return group[0]
-        if self.config.grounding == "uniform":
-            return group[int(self._u() * len(group))]
-        qg = self._qg
-        init = self.config.q_init
-        return group[self._pick([qg.get(c.keys[i], init) for i in group])]
+            pi = _uniform_over_best(pi)
+        from_abstract = dict.fromkeys(options.behaviors, 0.0)
+        for alpha, p in pi.items():
+            group = options.groups[alpha]
+            if cfg.grounding == "ground_values":
+                share = _uniform_over_best({a: q_g[a] for a in group})
+            else:
+                share = {a: 1.0 / len(group) for a in group}
+            for a, s in share.items():
+                from_abstract[a] += p * s
+        return Decision(weight, from_abstract, from_ground)
 
-    def _choose(self, c: Choices, greedy: bool) -> tuple[int, bool]:
-        """(position of the chosen behavior in ``c``, whether π_ab chose it)."""
-        if not c.behaviors:
-            raise ValueError(f"no valid behavior in {self.interner.situation(c.situation_id)}")
-        if self._use_abstract:
-            kappa = self._kappa
-            if kappa > 0.0:
-                n = self._visits.get(c.situation_id, 0)
-                if greedy:
-                    use = n <= kappa  # kappa / (kappa + n) >= 1/2
-                else:
-                    use = n == 0 or kappa == math.inf or self._u() * (kappa + n) < kappa
-                if use:
-                    return self._choose_abstract(c, greedy), True
-        return self._choose_ground(c, greedy), False
+    def probabilities(
+        self, situation: Situation, valid_behaviors: Sequence[Atom]
+    ) -> dict[Atom, float]:
+        """The learner's current action distribution over the valid behaviors
+        (the mixture of :meth:`decide`, as :meth:`act` samples it)."""
+        return self.decide(situation, valid_behaviors).probabilities()
+
+    def _sample(
+        self, situation: Situation, valid_behaviors: Sequence[Atom], greedy: bool
+    ) -> tuple[Atom, bool]:
+        """A behavior drawn from :meth:`decide`, and whether π_ab chose it."""
+        decision = self.decide(situation, valid_behaviors, greedy)
+        w = decision.abstract_weight
+        from_abstract = w == 1.0 or (w > 0.0 and self._rng.random() < w)
+        chosen = decision.from_abstract if from_abstract else decision.from_ground
+        return _draw(chosen, float(self._rng.random())), from_abstract
 
     # acting ---------------------------------------------------------------
     def act(
@@ -320,37 +383,9 @@ class TwoLevelSarsa:
         Raises:
             ValueError: no valid behavior.
         """
-        c = self.interner.choices(situation, valid_behaviors)
-        i, from_abstract = self._choose(c, greedy)
+        behavior, from_abstract = self._sample(situation, valid_behaviors, greedy)
         self.last_level = "abstract" if from_abstract else "ground"
-        return c.behaviors[i]
-
-    def probabilities(
-        self, situation: Situation, valid_behaviors: Sequence[Atom]
-    ) -> dict[Atom, float]:
-        """The learner's current action distribution over the valid behaviors
-        (the schedule's mixture of π_ab, grounded uniformly, and ε-greedy Q_g)."""
-        c = self.interner.choices(situation, valid_behaviors)
-        n = len(c.behaviors)
-        out = [0.0] * n
-        w = 0.0
-        if self.config.use_abstract:
-            w = _ratio(self.config.kappa, self._visits.get(c.situation_id, 0))
-            for p, group in zip(self._pi(c), c.groups, strict=True):
-                if self.config.grounding == "uniform":
-                    for i in group:
-                        out[i] += w * p / len(group)
-                else:
-                    qs = [self._qg.get(c.keys[i], self.config.q_init) for i in group]
-                    best = [i for i, q in zip(group, qs, strict=True) if q == max(qs)]
-                    for i in best:
-                        out[i] += w * p / len(best)
-        qs = [self._qg.get(k, self.config.q_init) for k in c.keys]
-        best = [i for i, q in enumerate(qs) if q == max(qs)]
-        for i in range(n):
-            greedy = (1.0 - self._epsilon) / len(best) if i in best else 0.0
-            out[i] += (1.0 - w) * (self._epsilon / n + greedy)
-        return dict(zip(c.behaviors, out, strict=True))
+        return behavior
 
     # online learning ------------------------------------------------------
     def begin(self, situation: Situation, valid_behaviors: Sequence[Atom]) -> Atom:
@@ -358,19 +393,16 @@ class TwoLevelSarsa:
         cfg = self.config
         self._epsilon = max(cfg.epsilon_min, cfg.epsilon * cfg.epsilon_decay**self.episodes_done)
         self._trace = []
-        c = self.interner.choices(situation, valid_behaviors)
-        i = self._commit(c)
-        return c.behaviors[i]
+        return self._commit(situation, valid_behaviors)
 
-    def _commit(self, c: Choices) -> int:
-        i, from_abstract = self._choose(c, False)
-        sid = c.situation_id
-        visits = self._visits
-        visits[sid] = visits.get(sid, 0) + 1
-        self._current = (c, i)
-        self._trace.append((c.behaviors[i], from_abstract))
+    def _commit(self, situation: Situation, valid_behaviors: Sequence[Atom]) -> Atom:
+        """Choose the behavior to execute in ``situation`` and count the visit."""
+        behavior, from_abstract = self._sample(situation, valid_behaviors, False)
+        self.n_visits[situation] = self.n_visits.get(situation, 0) + 1
+        self._current = (situation, _options(situation, tuple(valid_behaviors)), behavior)
+        self._trace.append((behavior, from_abstract))
         self.last_level = "abstract" if from_abstract else "ground"
-        return i
+        return behavior
 
     def observe(
         self,
@@ -386,50 +418,58 @@ class TwoLevelSarsa:
         Raises:
             RuntimeError: no episode is running (call :meth:`begin`).
         """
-        current = self._current
-        if current is None:
+        if self._current is None:
             raise RuntimeError("observe() before begin(): no episode is running")
-        c, i = current
+        s, options, a = self._current
         if terminated:
-            self._update(c, i, reward, None, 0)
+            self._update(s, options, a, reward, None)
             self._end()
             return None
         assert situation is not None and valid_behaviors is not None
-        c2 = self.interner.choices(situation, valid_behaviors)
         if truncated:
-            i2, _ = self._choose(c2, False)
-            self._update(c, i, reward, c2, i2)
+            # A time limit is not a terminal state: bootstrap from the action the
+            # policy would take next, without executing it.
+            a2, _ = self._sample(situation, valid_behaviors, False)
+            following = (situation, _options(situation, tuple(valid_behaviors)), a2)
+            self._update(s, options, a, reward, following)
             self._end()
             return None
-        i2 = self._commit(c2)
-        self._update(c, i, reward, c2, i2)
-        return c2.behaviors[i2]
+        a2 = self._commit(situation, valid_behaviors)
+        assert self._current is not None
+        self._update(s, options, a, reward, self._current)
+        return a2
 
     def _end(self) -> None:
         self._current = None
         self.episodes_done += 1
 
-    def _update(self, c: Choices, i: int, r: float, c2: Choices | None, i2: int) -> None:
-        qg = self._qg
-        init = self._q_init
-        k = c.keys[i]
-        q = qg.get(k, init)
-        target = r if c2 is None else r + self._gamma * qg.get(c2.keys[i2], init)
-        qg[k] = q + self._alpha * (target - q)
-        if not self._use_abstract:
+    def _update(
+        self,
+        s: Situation,
+        options: _Options,
+        a: Atom,
+        r: float,
+        following: tuple[Situation, _Options, Atom] | None,
+    ) -> None:
+        """SARSA on both levels; ``following`` is (s', its options, a') or None."""
+        cfg = self.config
+        q = self.q_ground.get((s, a), cfg.q_init)
+        target = r
+        if following is not None:
+            s2, _, a2 = following
+            target += cfg.gamma * self.q_ground.get((s2, a2), cfg.q_init)
+        self.q_ground[s, a] = q + cfg.alpha * (target - q)
+        if not cfg.use_abstract:
             return
-        qab = self._qab
-        init = self._q_abstract_init
-        ka = c.abstract_keys[c.abstract_of[i]]
-        qa = qab.get(ka, init)
-        if c2 is None:
-            target = r
-        else:
-            target = r + self._gamma * qab.get(c2.abstract_keys[c2.abstract_of[i2]], init)
-        qab[ka] = qa + self._alpha_abstract * (target - qa)
-        sigma = c.abstract_id
-        updates = self._ab_updates
-        updates[sigma] = updates.get(sigma, 0) + 1
+        sigma, alpha = options.sigma, options.abstract_of[a]
+        qa = self.q_abstract.get((sigma, alpha), cfg.q_abstract_init)
+        target = r
+        if following is not None:
+            _, options2, a2 = following
+            key2 = (options2.sigma, options2.abstract_of[a2])
+            target += cfg.gamma * self.q_abstract.get(key2, cfg.q_abstract_init)
+        self.q_abstract[sigma, alpha] = qa + cfg.alpha_abstract * (target - qa)
+        self.n_abstract_updates[sigma] = self.n_abstract_updates.get(sigma, 0) + 1
 
     # episodes -------------------------------------------------------------
     def learn(
@@ -524,9 +564,7 @@ class TwoLevelSarsa:
             action: Atom | None = self.begin(obs, valid)
         else:
             self._trace = []
-            c = self.interner.choices(obs, valid)
-            i, level = self._choose(c, greedy)
-            action = c.behaviors[i]
+            action, level = self._sample(obs, valid, greedy)
             self._trace.append((action, level))
         total = 0.0
         ticks = 0
@@ -546,9 +584,7 @@ class TwoLevelSarsa:
             elif done:
                 action = None
             else:
-                c = self.interner.choices(obs, valid)  # type: ignore[arg-type]
-                i, level = self._choose(c, greedy)
-                action = c.behaviors[i]
+                action, level = self._sample(obs, valid, greedy)  # type: ignore[arg-type]
                 self._trace.append((action, level))
         levels = "".join("a" if lv else "g" for _, lv in self._trace)
         n_abstract = levels.count("a")
@@ -570,32 +606,22 @@ class TwoLevelSarsa:
     # inspection and export ------------------------------------------------
     def q_value(self, situation: Situation, behavior: Atom) -> float:
         """Q_g(s, a) (the initial value when never updated)."""
-        sid = self.interner.find("situation", situation)
-        bid = self.interner.find("behavior", behavior)
-        if sid is None or bid is None:
-            return self.config.q_init
-        return self._qg.get(pack(sid, bid), self.config.q_init)
+        return self.q_ground.get((situation, behavior), self.config.q_init)
 
     def q_abstract_value(self, situation: Situation, behavior: Atom) -> float:
         """Q_ab(φ(s), α) for a ground (or abstract) situation and its behavior."""
-        sigma = self.interner.find("abstract_situation", abstract(situation))
-        alpha = self.interner.find("abstract_behavior", abstract_behavior(behavior, situation))
-        if sigma is None or alpha is None:
-            return self.config.q_abstract_init
-        return self._qab.get(pack(sigma, alpha), self.config.q_abstract_init)
+        key = (abstract(situation), abstract_behavior(behavior, situation))
+        return self.q_abstract.get(key, self.config.q_abstract_init)
 
     def visits(self, situation: Situation) -> int:
         """n(s): how often the learner acted in ``situation`` while learning."""
-        sid = self.interner.find("situation", situation)
-        return 0 if sid is None else self._visits.get(sid, 0)
+        return self.n_visits.get(situation, 0)
 
     def q_abstract_table(self) -> dict[Situation, dict[Atom, float]]:
         """Q_ab as ``{σ: {α: value}}`` over the updated or loaded pairs."""
         out: dict[Situation, dict[Atom, float]] = {}
-        for key, value in self._qab.items():
-            sigma, alpha = self.interner.unpack(key)
-            row = out.setdefault(self.interner.abstract_situation(sigma), {})
-            row[self.interner.abstract_behavior(alpha)] = value
+        for (sigma, alpha), value in self.q_abstract.items():
+            out.setdefault(sigma, {})[alpha] = value
         return {
             s: dict(sorted(r.items(), key=lambda kv: str(kv[0])))
             for s, r in sorted(out.items(), key=lambda kv: str(kv[0]))
@@ -604,43 +630,36 @@ class TwoLevelSarsa:
     def abstract_policy(self) -> AbstractPolicy:
         """π_ab as a table over every abstract situation met, each row over the
         abstract behaviors found valid there (a starting π_0 blended in as when
-        acting; its row is averaged over the ground situations of σ)."""
+        acting; its row is averaged over the ground situations of σ).
+
+        The metadata's ``"visits"`` gives, per σ, the actions chosen in its ground
+        situations while learning (so readers can sort by experience).
+        """
         if not self.config.use_abstract:
             raise ConfigError("SarsaConfig.use_abstract = False: there is no abstract policy")
-        by_sigma: dict[int, list[Choices]] = {}
-        for c in self.interner.all_choices():
-            if c.abstract_behaviors:
-                by_sigma.setdefault(c.abstract_id, []).append(c)
+        met: dict[Situation, list[tuple[Situation, _Options]]] = {}
+        for situation, valid in self._met:
+            options = _options(situation, valid)
+            met.setdefault(options.sigma, []).append((situation, options))
         table: dict[Situation, dict[Atom, float]] = {}
-        for sigma, group in by_sigma.items():
-            alphas = sorted({a for c in group for a in c.abstract_behaviors}, key=str)
-            keys = [pack(sigma, self.interner.abstract_behavior_id(a)) for a in alphas]
-            probs = self._learned_pi(keys)
-            prior = self._average_prior(group, alphas)
-            if prior is not None:
-                beta = _ratio(self.config.transfer_kappa, self._ab_updates.get(sigma, 0))
-                probs = [beta * r + (1.0 - beta) * p for r, p in zip(prior, probs, strict=True)]
-            table[self.interner.abstract_situation(sigma)] = dict(zip(alphas, probs, strict=True))
+        visits: dict[str, int] = {}
+        for sigma, group in met.items():
+            alphas = sorted({a for _, o in group for a in o.groups}, key=str)
+            pi = self._learned_pi(sigma, alphas)
+            rows = [r for s, o in group if (r := self._prior_row(s, o)) is not None]
+            if rows:
+                prior = {a: sum(r.get(a, 0.0) for r in rows) / len(rows) for a in alphas}
+                beta = _ratio(self.config.transfer_kappa, self.n_abstract_updates.get(sigma, 0))
+                pi = {a: beta * prior[a] + (1.0 - beta) * p for a, p in pi.items()}
+            table[sigma] = pi
+            visits[str(sigma)] = sum(self.n_visits.get(s, 0) for s in {s for s, _ in group})
         metadata = {
             "source": "TwoLevelSarsa",
             "episodes": self.episodes_done,
             "config": self.config.to_dict(),
+            "visits": dict(sorted(visits.items())),
         }
         return AbstractPolicy(table, metadata=metadata)
-
-    def _average_prior(self, group: list[Choices], alphas: list[Atom]) -> list[float] | None:
-        sums = dict.fromkeys(alphas, 0.0)
-        n = 0
-        for c in group:
-            row = self._prior_row(c)
-            if row is None:
-                continue
-            n += 1
-            for a, p in zip(c.abstract_behaviors, row, strict=True):
-                sums[a] += p
-        if n == 0:
-            return None
-        return [sums[a] / n for a in alphas]
 
     def save(
         self, policy_path: str | os.PathLike[str], q_abstract_path: str | os.PathLike[str]
@@ -666,13 +685,17 @@ class TwoLevelSarsa:
 
     @property
     def sizes(self) -> dict[str, int]:
-        """Entries of each table and interned values."""
-        return {"q_ground": len(self._qg), "q_abstract": len(self._qab), **self.interner.sizes}
+        """Entries of each table."""
+        return {
+            "q_ground": len(self.q_ground),
+            "q_abstract": len(self.q_abstract),
+            "situations": len(self.n_visits),
+        }
 
     def __repr__(self) -> str:
         return (
             f"TwoLevelSarsa(episodes_done={self.episodes_done}, "
-            f"q_ground={len(self._qg)}, q_abstract={len(self._qab)})"
+            f"q_ground={len(self.q_ground)}, q_abstract={len(self.q_abstract)})"
         )
 
 
