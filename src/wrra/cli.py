@@ -26,6 +26,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "case-study": ("wrra.commands.case_study", "run the paper's case study"),
     "train": ("wrra.commands.train", "train two-level SARSA"),
     "evaluate": ("wrra.commands.evaluate", "evaluate an abstract policy"),
+    "policy": ("wrra.commands.policy", "print a saved abstract policy in the paper's notation"),
     "transfer": ("wrra.commands.transfer", "transfer an abstract policy to unseen houses"),
     "bench": ("wrra.commands.bench", "run benchmarks"),
 }
