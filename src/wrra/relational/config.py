@@ -8,6 +8,7 @@ from dataclasses import asdict, dataclass, fields
 from typing import Any
 
 from wrra.errors import ConfigError
+from wrra.relational.abstractions import ABSTRACTIONS
 
 __all__ = ["GROUNDING_RULES", "POLICY_FORMS", "SarsaConfig"]
 
@@ -89,6 +90,12 @@ class SarsaConfig:
     use_abstract: bool = True
     """False gives plain ground SARSA (no Q_ab, no π_ab), for comparison."""
 
+    abstraction: str = "renaming"
+    """φ of the abstract level (:mod:`wrra.relational.abstractions`): ``"renaming"``
+    (σ up to renaming: each number of doors in view is its own σ), ``"existential"``
+    (which kinds of terms exist, as the paper's rules read) or ``"capped2"`` (also
+    one or several). The renaming classes are the default, as learned so far."""
+
     seed: int = 0
     """Seed of the learner's generator and the base of the env reset seeds (episode
     i resets with ``seed + i`` unless ``learn`` is given seeds)."""
@@ -124,6 +131,8 @@ class SarsaConfig:
         in_range("abstract_epsilon", 0.0, 1.0)
         if self.policy_form not in POLICY_FORMS:
             raise fail("policy_form", f"expected one of {', '.join(POLICY_FORMS)}")
+        if self.abstraction not in ABSTRACTIONS:
+            raise fail("abstraction", f"expected one of {', '.join(ABSTRACTIONS)}")
         if self.grounding not in GROUNDING_RULES:
             raise fail("grounding", f"expected one of {', '.join(GROUNDING_RULES)}")
         if not (0.0 < self.temperature < math.inf):

@@ -44,6 +44,7 @@ from wrra.relational.abstraction import (
     match,
     variable_name,
 )
+from wrra.relational.abstractions import RENAMING, Abstraction, get_abstraction
 from wrra.relational.logic import Atom, Situation, is_variable
 from wrra.relational.vocabulary import Vocabulary
 
@@ -98,12 +99,12 @@ class AbstractPolicyLike(Protocol):
 
 
 def _valid_abstract(
-    situation: Situation, valid_behaviors: Sequence[Atom]
+    situation: Situation, valid_behaviors: Sequence[Atom], phi: Abstraction = RENAMING
 ) -> dict[Atom, list[Atom]]:
     """Each valid abstract behavior with its valid groundings, both sorted by str."""
     groups: dict[Atom, list[Atom]] = {}
     for behavior in sorted(valid_behaviors, key=str):
-        groups.setdefault(abstract_behavior(behavior, situation), []).append(behavior)
+        groups.setdefault(phi.abstract_behavior(behavior, situation), []).append(behavior)
     return dict(sorted(groups.items(), key=lambda kv: str(kv[0])))
 
 
@@ -234,6 +235,13 @@ def _canonical(
     return dict(sorted(table.items(), key=lambda kv: str(kv[0])))
 
 
+def _abstraction_of(metadata: Mapping[str, Any], fail: Callable[[str], Exception]) -> Abstraction:
+    try:
+        return get_abstraction(metadata.get("abstraction", RENAMING.name))
+    except ValueError as exc:
+        raise fail(f'metadata "abstraction": {exc}') from None
+
+
 def _items(table: Mapping[Situation, Mapping[Atom, float]]) -> list[Row]:
     return [(str(sigma), sigma, row) for sigma, row in table.items()]
 
@@ -303,6 +311,9 @@ class AbstractPolicy(_Sampling):
         table: ``{σ: {α: p}}`` over abstract situations (no constants); each row sums
             to 1. Keys are renamed canonically, so any variable names work.
         metadata: free JSON-serializable data kept in the file (e.g. the config).
+            Its ``"abstraction"`` names the φ (:mod:`wrra.relational.abstractions`)
+            that maps ground situations onto the table's σ; ``"renaming"`` when
+            absent.
         vocabulary: when given, every predicate and behavior must be one of its.
 
     Raises:
@@ -323,6 +334,7 @@ class AbstractPolicy(_Sampling):
         canonical = _canonical(_items(table), fail, merge=True, vocabulary=vocabulary)
         self._table = _normalized(canonical, fail)
         self.metadata: dict[str, Any] = dict(metadata or {})
+        self.abstraction = _abstraction_of(self.metadata, fail)
 
     @property
     def table(self) -> Table:
@@ -333,7 +345,7 @@ class AbstractPolicy(_Sampling):
         return len(self._table)
 
     def __contains__(self, sigma: object) -> bool:
-        return isinstance(sigma, Situation) and abstract(sigma) in self._table
+        return isinstance(sigma, Situation) and self.abstraction.abstract(sigma) in self._table
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, AbstractPolicy) and other._table == self._table
@@ -345,7 +357,7 @@ class AbstractPolicy(_Sampling):
 
     def row(self, sigma: Situation) -> dict[Atom, float] | None:
         """The row of an abstract (or ground) situation, or ``None`` when unseen."""
-        found = self._table.get(abstract(sigma))
+        found = self._table.get(self.abstraction.abstract(sigma))
         return None if found is None else dict(found)
 
     def abstract_probabilities(
@@ -353,10 +365,10 @@ class AbstractPolicy(_Sampling):
     ) -> dict[Atom, float] | None:
         """P(α | φ(s)) over the valid abstract behaviors, or ``None`` when the table
         has no row for φ(s) or its row gives no mass to any of them."""
-        found = self._table.get(abstract(situation))
+        found = self._table.get(self.abstraction.abstract(situation))
         if found is None:
             return None
-        groups = _valid_abstract(situation, valid_behaviors)
+        groups = _valid_abstract(situation, valid_behaviors, self.abstraction)
         mass = {alpha: found.get(alpha, 0.0) for alpha in groups}
         total = sum(mass.values())
         if total <= 0.0:
@@ -367,7 +379,7 @@ class AbstractPolicy(_Sampling):
         self, situation: Situation, valid_behaviors: Sequence[Atom]
     ) -> dict[Atom, float]:
         """P(a | s) over the valid ground behaviors (sorted by str)."""
-        groups = _valid_abstract(situation, valid_behaviors)
+        groups = _valid_abstract(situation, valid_behaviors, self.abstraction)
         probs = self.abstract_probabilities(situation, valid_behaviors)
         if probs is None:
             probs = {alpha: 1.0 / len(groups) for alpha in groups}
@@ -409,6 +421,7 @@ class AbstractPolicy(_Sampling):
         policy = cls.__new__(cls)
         canonical = _canonical(rows, fail, merge=True, vocabulary=vocabulary)
         policy._table = _normalized(canonical, fail)
+        policy.abstraction = _abstraction_of(metadata, fail)
         policy.metadata = metadata
         return policy
 

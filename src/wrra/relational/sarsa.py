@@ -46,7 +46,7 @@ from typing import Any
 import numpy as np
 
 from wrra.errors import ConfigError, PolicyFormatError
-from wrra.relational.abstraction import abstract, abstract_behavior
+from wrra.relational.abstractions import Abstraction, get_abstraction
 from wrra.relational.config import SarsaConfig
 from wrra.relational.logic import Atom, Situation
 from wrra.relational.policy import (
@@ -83,7 +83,7 @@ class _Options:
 
 
 @lru_cache(maxsize=65536)
-def _options(situation: Situation, valid: tuple[Atom, ...]) -> _Options:
+def _options(situation: Situation, valid: tuple[Atom, ...], phi: Abstraction) -> _Options:
     if not isinstance(situation, Situation):
         raise TypeError(f"expected a Situation, got {type(situation).__name__}")
     for b in valid:
@@ -94,10 +94,10 @@ def _options(situation: Situation, valid: tuple[Atom, ...]) -> _Options:
     behaviors = tuple(sorted(set(valid), key=str))
     groups: dict[Atom, list[Atom]] = {}
     for b in behaviors:
-        groups.setdefault(abstract_behavior(b, situation), []).append(b)
+        groups.setdefault(phi.abstract_behavior(b, situation), []).append(b)
     ordered = {a: tuple(groups[a]) for a in sorted(groups, key=str)}
     abstract_of = {b: alpha for alpha, members in ordered.items() for b in members}
-    return _Options(abstract(situation), behaviors, ordered, abstract_of)
+    return _Options(phi.abstract(situation), behaviors, ordered, abstract_of)
 
 
 def _ratio(kappa: float, n: int) -> float:
@@ -208,6 +208,8 @@ class TwoLevelSarsa:
         self.n_abstract_updates: dict[Situation, int] = {}
         """m(σ): updates of Q_ab at σ in this learner."""
         self.prior = abstract_policy
+        self.phi: Abstraction = get_abstraction(config.abstraction)
+        """φ of the abstract level (``config.abstraction``)."""
         self._prior_rows: dict[tuple[Situation, tuple[Atom, ...]], Distribution | None] = {}
         self._met: dict[tuple[Situation, tuple[Atom, ...]], None] = {}  # ordered set
         self._rng = np.random.default_rng(config.seed)
@@ -256,6 +258,13 @@ class TwoLevelSarsa:
                     f"by run {policy_run or '(none)'}; a policy and a Q_ab file must be "
                     "saved together"
                 )
+            wanted = (config or SarsaConfig()).abstraction
+            found = q_meta.get("abstraction", "renaming")
+            if found != wanted:
+                raise ConfigError(
+                    f"{q_abstract_path}: Q_ab over the {found!r} abstraction, but "
+                    f"SarsaConfig.abstraction = {wanted!r}"
+                )
         return cls(config, abstract_policy=policy, q_abstract=q_ab)
 
     def _load_q_abstract(self, table: Mapping[Situation, Mapping[Atom, float]]) -> None:
@@ -270,16 +279,23 @@ class TwoLevelSarsa:
 
     # the policy -----------------------------------------------------------
     def _prior_row(self, situation: Situation, options: _Options) -> Distribution | None:
-        """π_0(φ(s), ·) over the valid abstract behaviors, or None (no opinion)."""
+        """π_0 over the valid abstract behaviors, or None where π_0 has no opinion.
+
+        π_0's probabilities of the ground behaviors are summed over each abstract
+        behavior's groundings, so π_0 may use another φ than this learner.
+        """
         key = (situation, options.behaviors)
         if key not in self._prior_rows:
             row = None
-            if self.prior is not None:
-                probs = self.prior.abstract_probabilities(situation, options.behaviors)
-                if probs is not None:
-                    mass = {a: float(probs.get(a, 0.0)) for a in options.groups}
-                    total = sum(mass.values())
-                    row = {a: p / total for a, p in mass.items()} if total > 0 else None
+            prior = self.prior
+            if prior is not None and prior.abstract_probabilities(situation, options.behaviors):
+                ground = prior.probabilities(situation, options.behaviors)
+                mass = {
+                    alpha: sum(float(ground.get(a, 0.0)) for a in group)
+                    for alpha, group in options.groups.items()
+                }
+                total = sum(mass.values())
+                row = {a: p / total for a, p in mass.items()} if total > 0 else None
             self._prior_rows[key] = row
         return self._prior_rows[key]
 
@@ -301,7 +317,7 @@ class TwoLevelSarsa:
 
     def abstract_pi(self, situation: Situation, valid_behaviors: Sequence[Atom]) -> Distribution:
         """π_ab(φ(s), ·) over the valid abstract behaviors: π_Q blended with π_0."""
-        options = _options(situation, tuple(valid_behaviors))
+        options = _options(situation, tuple(valid_behaviors), self.phi)
         pi = self._learned_pi(options.sigma, list(options.groups))
         prior = self._prior_row(situation, options)
         if prior is not None:
@@ -322,7 +338,7 @@ class TwoLevelSarsa:
             TypeError: ``situation`` is not a Situation or a behavior not an Atom.
         """
         cfg = self.config
-        options = _options(situation, tuple(valid_behaviors))
+        options = _options(situation, tuple(valid_behaviors), self.phi)
         self._met[situation, options.behaviors] = None
         q_g = {a: self.q_ground.get((situation, a), cfg.q_init) for a in options.behaviors}
 
@@ -399,7 +415,7 @@ class TwoLevelSarsa:
         """Choose the behavior to execute in ``situation`` and count the visit."""
         behavior, from_abstract = self._sample(situation, valid_behaviors, False)
         self.n_visits[situation] = self.n_visits.get(situation, 0) + 1
-        self._current = (situation, _options(situation, tuple(valid_behaviors)), behavior)
+        self._current = (situation, _options(situation, tuple(valid_behaviors), self.phi), behavior)
         self._trace.append((behavior, from_abstract))
         self.last_level = "abstract" if from_abstract else "ground"
         return behavior
@@ -430,7 +446,7 @@ class TwoLevelSarsa:
             # A time limit is not a terminal state: bootstrap from the action the
             # policy would take next, without executing it.
             a2, _ = self._sample(situation, valid_behaviors, False)
-            following = (situation, _options(situation, tuple(valid_behaviors)), a2)
+            following = (situation, _options(situation, tuple(valid_behaviors), self.phi), a2)
             self._update(s, options, a, reward, following)
             self._end()
             return None
@@ -610,7 +626,7 @@ class TwoLevelSarsa:
 
     def q_abstract_value(self, situation: Situation, behavior: Atom) -> float:
         """Q_ab(φ(s), α) for a ground (or abstract) situation and its behavior."""
-        key = (abstract(situation), abstract_behavior(behavior, situation))
+        key = (self.phi.abstract(situation), self.phi.abstract_behavior(behavior, situation))
         return self.q_abstract.get(key, self.config.q_abstract_init)
 
     def visits(self, situation: Situation) -> int:
@@ -639,7 +655,7 @@ class TwoLevelSarsa:
             raise ConfigError("SarsaConfig.use_abstract = False: there is no abstract policy")
         met: dict[Situation, list[tuple[Situation, _Options]]] = {}
         for situation, valid in self._met:
-            options = _options(situation, valid)
+            options = _options(situation, valid, self.phi)
             met.setdefault(options.sigma, []).append((situation, options))
         table: dict[Situation, dict[Atom, float]] = {}
         visits: dict[str, int] = {}
@@ -657,6 +673,7 @@ class TwoLevelSarsa:
             "source": "TwoLevelSarsa",
             "episodes": self.episodes_done,
             "config": self.config.to_dict(),
+            "abstraction": self.phi.name,
             "visits": dict(sorted(visits.items())),
         }
         return AbstractPolicy(table, metadata=metadata)
@@ -675,7 +692,12 @@ class TwoLevelSarsa:
             The run id.
         """
         run_id = uuid.uuid4().hex
-        meta = {RUN_ID: run_id, "episodes": self.episodes_done, "config": self.config.to_dict()}
+        meta = {
+            RUN_ID: run_id,
+            "episodes": self.episodes_done,
+            "config": self.config.to_dict(),
+            "abstraction": self.phi.name,
+        }
         policy = self.abstract_policy()
         policy.metadata[RUN_ID] = run_id
         # Q_ab first: a policy file is never newer than the table it was saved with.
