@@ -134,3 +134,13 @@ def test_gymnasium_check_env_passes_on_the_flat_wrapper():
     from gymnasium.utils.env_checker import check_env
 
     check_env(FlatFeatures(gymnasium.make("wrra/PaperHouse-v0").unwrapped), skip_render_check=True)
+
+
+def test_abstract_wrapper_with_existential_patterns():
+    env = AbstractSituations(two_door_env(), vocabulary=NAVIGATION, abstraction="existential")
+    obs, info = env.reset(seed=0)
+    assert obs == S(
+        "inRoom(X) ∧ nonTargetRoom(X) ∧ seeDoors() ∧ notAllDoorsVisited() ∧ seeNonVisitedDoor(Y)"
+    )
+    _, _, _, _, info = env.step(Atom("goToDoor", ("Y",)))
+    assert info["grounding"] in (Atom("goToDoor", ("d1",)), Atom("goToDoor", ("d2",)))

@@ -8,6 +8,7 @@ and whose ``info["valid_behaviors"]`` lists the valid ground behaviors.
 """
 
 from wrra.relational.abstraction import (
+    MAX_LINKED_TERMS,
     MAX_TERMS,
     AbstractionError,
     abstract,
@@ -15,6 +16,14 @@ from wrra.relational.abstraction import (
     canonical_renaming,
     grounding,
     match,
+)
+from wrra.relational.abstractions import (
+    ABSTRACTIONS,
+    EXISTENTIAL,
+    RENAMING,
+    Abstraction,
+    CappedCounts,
+    get_abstraction,
 )
 from wrra.relational.config import SarsaConfig
 from wrra.relational.logic import Atom, Situation, declare_order, is_variable
@@ -27,6 +36,7 @@ from wrra.relational.policy import (
     load_q_abstract,
     save_q_abstract,
 )
+from wrra.relational.policy_text import format_policy, parse_policy_text
 from wrra.relational.records import EpisodeRecord
 from wrra.relational.sarsa import Decision, TwoLevelSarsa
 from wrra.relational.spaces import BehaviorSpace, SituationSpace
@@ -34,12 +44,18 @@ from wrra.relational.vocabulary import Symbol, Vocabulary
 from wrra.relational.wrappers import AbstractSituations
 
 __all__ = [
+    "ABSTRACTIONS",
+    "EXISTENTIAL",
+    "MAX_LINKED_TERMS",
     "MAX_TERMS",
+    "RENAMING",
     "AbstractPolicy",
     "AbstractSituations",
+    "Abstraction",
     "AbstractionError",
     "Atom",
     "BehaviorSpace",
+    "CappedCounts",
     "Decision",
     "EpisodeRecord",
     "Policy",
@@ -56,9 +72,12 @@ __all__ = [
     "abstract_behavior",
     "canonical_renaming",
     "declare_order",
+    "format_policy",
+    "get_abstraction",
     "grounding",
     "is_variable",
     "load_q_abstract",
     "match",
+    "parse_policy_text",
     "save_q_abstract",
 ]

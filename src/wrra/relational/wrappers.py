@@ -11,7 +11,7 @@ from typing import Any
 import gymnasium
 import numpy as np
 
-from wrra.relational.abstraction import abstract, abstract_behavior, grounding
+from wrra.relational.abstractions import get_abstraction
 from wrra.relational.logic import Atom, Situation, is_variable
 from wrra.relational.spaces import BehaviorSpace, SituationSpace
 from wrra.relational.vocabulary import Vocabulary
@@ -42,13 +42,22 @@ class AbstractSituations(gymnasium.Wrapper, gymnasium.utils.RecordConstructorArg
         env: the relational env.
         vocabulary: the task's predicates and behaviors; by default the vocabulary of
             the env's :class:`~wrra.relational.spaces.BehaviorSpace`.
+        abstraction: the φ, by name (:mod:`wrra.relational.abstractions`).
 
     Raises:
         TypeError: no vocabulary given and the env's action space has none.
     """
 
-    def __init__(self, env: gymnasium.Env, vocabulary: Vocabulary | None = None) -> None:
-        gymnasium.utils.RecordConstructorArgs.__init__(self, vocabulary=vocabulary)
+    def __init__(
+        self,
+        env: gymnasium.Env,
+        vocabulary: Vocabulary | None = None,
+        abstraction: str = "renaming",
+    ) -> None:
+        gymnasium.utils.RecordConstructorArgs.__init__(
+            self, vocabulary=vocabulary, abstraction=abstraction
+        )
+        self.phi = get_abstraction(abstraction)
         gymnasium.Wrapper.__init__(self, env)
         if vocabulary is None:
             vocabulary = getattr(env.action_space, "vocabulary", None)
@@ -67,7 +76,7 @@ class AbstractSituations(gymnasium.Wrapper, gymnasium.utils.RecordConstructorArg
     def _annotate(self, info: dict[str, Any]) -> dict[str, Any]:
         self._valid = tuple(info.get("valid_behaviors", ()))
         info["valid_abstract_behaviors"] = tuple(
-            sorted({abstract_behavior(b, self._ground) for b in self._valid}, key=str)
+            sorted({self.phi.abstract_behavior(b, self._ground) for b in self._valid}, key=str)
         )
         return info
 
@@ -77,13 +86,13 @@ class AbstractSituations(gymnasium.Wrapper, gymnasium.utils.RecordConstructorArg
             # A stream of its own, so grounding draws never shift the env's.
             self._rng = np.random.default_rng([seed, 0x5EED])
         self._ground = obs
-        return abstract(obs), self._annotate(dict(info))
+        return self.phi.abstract(obs), self._annotate(dict(info))
 
     def step(self, action: Atom | str):
         action = self.vocabulary.parse_behavior(action)
         if not all(is_variable(a) for a in action.args):
             raise ValueError(f"AbstractSituations takes abstract behaviors, got {action}")
-        candidates = [g for g in grounding(action, self._ground) if g in self._valid]
+        candidates = [g for g in self.phi.grounding(action, self._ground) if g in self._valid]
         if candidates:
             ground = candidates[int(self._rng.integers(len(candidates)))]
         else:
@@ -92,7 +101,7 @@ class AbstractSituations(gymnasium.Wrapper, gymnasium.utils.RecordConstructorArg
         self._ground = obs
         info = self._annotate(dict(info))
         info["grounding"] = ground
-        return abstract(obs), reward, terminated, truncated, info
+        return self.phi.abstract(obs), reward, terminated, truncated, info
 
     @property
     def ground_situation(self) -> Situation:
