@@ -48,7 +48,7 @@ import numpy as np
 from wrra.errors import ConfigError, PolicyFormatError
 from wrra.relational.abstractions import Abstraction, get_abstraction
 from wrra.relational.config import SarsaConfig
-from wrra.relational.logic import Atom, Situation
+from wrra.relational.logic import Atom, Situation, on_order_change
 from wrra.relational.policy import (
     RUN_ID,
     AbstractPolicy,
@@ -98,6 +98,10 @@ def _options(situation: Situation, valid: tuple[Atom, ...], phi: Abstraction) ->
     ordered = {a: tuple(groups[a]) for a in sorted(groups, key=str)}
     abstract_of = {b: alpha for alpha, members in ordered.items() for b in members}
     return _Options(phi.abstract(situation), behaviors, ordered, abstract_of)
+
+
+# σ depends on the declared predicate order; a newly declared order voids the cache.
+on_order_change(_options.cache_clear)
 
 
 def _ratio(kappa: float, n: int) -> float:
