@@ -1,5 +1,6 @@
 """The paper's hand-written generic abstract policy for the navigation task.
 
+>>> from wrra.relational import Situation
 >>> policy = PaperPolicy()
 >>> s = Situation.parse("inRoom(livingroom) ∧ nonTargetRoom(livingroom) ∧ seeDoors() ∧ "
 ...     "notAllDoorsVisited() ∧ seeNonVisitedDoor(d1) ∧ seeNextPlace(p2)")

@@ -1,5 +1,6 @@
 """The spaces of the navigation env: :mod:`wrra.relational.spaces` over :data:`NAVIGATION`.
 
+>>> from wrra.relational import Atom
 >>> space = BehaviorSpace(max_doors=2, seed=0)
 >>> space.contains(Atom.parse("goToDoor(d1)")), space.contains(Atom.parse("fly()"))
 (True, False)

@@ -6,6 +6,7 @@ arity checks, spaces, the table below) is derived from them. Argument types are
 ``room`` (a room-type constant such as ``livingroom``), ``door`` (a layout door id
 such as ``d1``) and ``place`` (``p1``, ``p2``, … in order of first sighting).
 
+>>> from wrra.relational import Situation
 >>> NAVIGATION.check_behavior(Atom.parse("goToDoor(d1)"))
 Atom.parse('goToDoor(d1)')
 >>> str(Situation.parse("seeDoors() ∧ inRoom(livingroom)"))
