@@ -10,6 +10,7 @@ from wrra.commands._checks import non_negative_int, positive_int
 from wrra.commands._env_args import add_env_arguments, make_env
 from wrra.errors import CommandError, WrraError
 from wrra.markdown import markdown_table
+from wrra.navigation.vocabulary import NAVIGATION
 from wrra.relational.policy import AbstractPolicy
 
 __all__ = ["add_arguments", "run"]
@@ -26,7 +27,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     try:
-        policy = AbstractPolicy.load(args.policy)
+        policy = AbstractPolicy.load(args.policy, vocabulary=NAVIGATION)
     except (WrraError, OSError) as exc:
         raise CommandError(str(exc)) from exc
     env = make_env(args)

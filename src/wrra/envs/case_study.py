@@ -13,9 +13,9 @@ from pathlib import Path
 import gymnasium
 
 from wrra.envs.render import save_png
+from wrra.navigation.paper_policy import PaperPolicy
 from wrra.relational.abstraction import abstract
 from wrra.relational.logic import Atom, Situation
-from wrra.relational.policy import PaperPolicy
 
 __all__ = ["CaseStudyStep", "format_case_study", "run_case_study"]
 
@@ -49,7 +49,7 @@ def run_case_study(
     max_steps: int = 30,
     render_dir: str | Path | None = None,
 ) -> tuple[list[CaseStudyStep], bool]:
-    """Run ``policy`` (default: the paper's :class:`~wrra.relational.policy.PaperPolicy`)
+    """Run ``policy`` (default: the paper's :class:`~wrra.navigation.paper_policy.PaperPolicy`)
     greedily and return the steps met and whether the target room was truly reached.
 
     With ``render_dir``, one PNG per step (``step_00.png``, ...) shows the house, the

@@ -6,7 +6,11 @@ updating the tables:
 
 - reference: a plain pure-Python SARSA step, ε-greedy on a dict keyed by
   ``(frozenset of atoms, behavior)``;
-- ``TwoLevelSarsa`` (interned keys), with both levels and with ``use_abstract=False``.
+- ``TwoLevelSarsa`` (plain dict tables), with both levels and with ``use_abstract=False``.
+
+The learner's budget is a share of the env's cost: one ``HouseEnv.step`` runs a whole
+behavior (milliseconds of physics and perception), and the learner should stay under
+5% of it.
 
 The stream is replayed twice per measurement, once to warm the tables, once timed;
 the best of ``repeat`` timings is kept. "Fresh" replays hand over new Situation and
@@ -30,30 +34,32 @@ __all__ = ["make_stream", "sarsa_step_cost"]
 
 Step = tuple[Situation, list[Atom], float, bool]
 
-_ROOMS = ("kitchen", "livingroom", "bedroom", "bathroom", "hallway")
+_KINDS = ("k1", "k2", "k3", "k4", "k5")
 
 
 def _random_situation(rng: np.random.Generator) -> tuple[Situation, list[Atom]]:
-    room = _ROOMS[int(rng.integers(len(_ROOMS)))]
-    atoms = [Atom("inRoom", (room,)), Atom("nonTargetRoom", (room,))]
-    doors = [f"d{int(i)}" for i in rng.choice(8, size=int(rng.integers(0, 4)), replace=False)]
-    atoms.append(Atom("seeDoors") if doors else Atom("seeNoDoors"))
-    atoms.append(Atom("notAllDoorsVisited") if rng.random() < 0.7 else Atom("allDoorsVisited"))
-    valid = [Atom("exploration"), Atom("findDoor")]
-    for d in doors:
-        seen = "seeVisitedDoor" if rng.random() < 0.4 else "seeNonVisitedDoor"
-        atoms.append(Atom(seen, (d,)))
-        valid.append(Atom("goToDoor", (d,)))
-    if doors and rng.random() < 0.4:
-        place = f"p{int(rng.integers(1, 9))}"
-        atoms.append(Atom("seeNextPlace", (place,)))
-        valid.append(Atom("goToNextPlace", (place,)))
+    # The shape of a typical task situation: a kind of place, a few flags, up to three
+    # objects in view (each fresh or used) and sometimes a next place.
+    kind = _KINDS[int(rng.integers(len(_KINDS)))]
+    atoms = [Atom("kind", (kind,)), Atom("notGoal", (kind,))]
+    objects = [f"o{int(i)}" for i in rng.choice(8, size=int(rng.integers(0, 4)), replace=False)]
+    atoms.append(Atom("seeSome") if objects else Atom("seeNone"))
+    atoms.append(Atom("someFresh") if rng.random() < 0.7 else Atom("allUsed"))
+    valid = [Atom("look"), Atom("search")]
+    for o in objects:
+        seen = "used" if rng.random() < 0.4 else "fresh"
+        atoms.append(Atom(seen, (o,)))
+        valid.append(Atom("approach", (o,)))
+    if objects and rng.random() < 0.4:
+        place = f"q{int(rng.integers(1, 9))}"
+        atoms.append(Atom("nextPlace", (place,)))
+        valid.append(Atom("enter", (place,)))
     return Situation(frozenset(atoms)), sorted(valid, key=str)
 
 
 def make_stream(n_steps: int, n_situations: int = 60, seed: int = 0) -> list[Step]:
     """``n_steps`` observations ``(situation, valid behaviors, reward, terminated)``
-    drawn from a pool of ``n_situations`` random navigation situations; episodes
+    drawn from a pool of ``n_situations`` random situations; episodes
     last 5 to 30 steps."""
     rng = np.random.default_rng(seed)
     pool = [_random_situation(rng) for _ in range(n_situations)]
