@@ -1,26 +1,72 @@
-"""SB3 agents on flat features: they learn through their own learn() and record episodes."""
+"""SB3 agents on flat features: their own learn(), exact budgets, pre-training and fine-tuning."""
 
 from __future__ import annotations
 
 import pytest
 
-from wrra.baselines.sb3_agents import SB3_ALGOS, make_sb3, train_sb3
+from wrra.baselines.sb3_agents import (
+    SB3_ALGOS,
+    fine_tune_sb3,
+    make_sb3,
+    rollout_steps,
+    train_sb3,
+)
 from wrra.envs.house_env import HouseEnv
+from wrra.relational.records import EpisodeRecord
 from wrra.relational.wrappers import FlatFeatures
 
 
+def _steps_taken(model) -> int:
+    return int(model.num_timesteps)
+
+
 @pytest.mark.parametrize("algo", SB3_ALGOS)
-def test_each_algorithm_trains_and_records_finished_episodes(algo):
+def test_each_algorithm_trains_exactly_its_budget_and_records_finished_episodes(algo):
     env = FlatFeatures(HouseEnv(layout="paper", max_behaviors=6))
-    model, episodes = train_sb3(algo, env, total_steps=64, seed=0)
-    assert episodes, "at least one episode finishes in 64 steps of 6-step episodes"
-    steps = [e.behavior_steps for e in episodes]
-    assert steps == sorted(steps) and steps[-1] <= 64 + 128
+    model, episodes = train_sb3(algo, env, total_steps=70, seed=0)
+    assert _steps_taken(model) == 70  # "70 steps" means 70, also for PPO's rollouts
+    assert episodes, "at least one episode finishes in 70 steps of 6-step episodes"
+    assert all(isinstance(e, EpisodeRecord) for e in episodes)
+    assert [e.episode for e in episodes] == list(range(len(episodes)))
+    assert sum(e.behaviors for e in episodes) <= 70
     for e in episodes:
         assert 1 <= e.behaviors <= 6
         assert e.ticks >= 0 and e.path_length >= 0.0
     action, _ = model.predict(env.reset(seed=0)[0], deterministic=True)
     assert env.action_space.contains(int(action))
+
+
+def test_the_unfinished_last_episode_makes_the_records_add_up_to_the_budget():
+    env = FlatFeatures(HouseEnv(layout="paper", max_behaviors=6))
+    _, episodes = train_sb3("ppo", env, total_steps=50, seed=1, with_unfinished=True)
+    assert sum(e.behaviors for e in episodes) == 50
+    last = episodes[-1]
+    if last.truncated:
+        assert not last.success
+
+
+@pytest.mark.parametrize(
+    ("budget", "n_steps"), [(400, 100), (2000, 125), (64, 64), (7919, 128), (1, 1)]
+)
+def test_ppo_rollouts_divide_the_budget_when_they_can(budget, n_steps):
+    assert rollout_steps(budget) == n_steps
+
+
+@pytest.mark.parametrize("algo", SB3_ALGOS)
+def test_a_model_pre_trained_on_source_houses_fine_tunes_on_a_target(algo, tmp_path):
+    source = FlatFeatures(HouseEnv(family="train", houses=2, max_behaviors=6))
+    model, _ = train_sb3(algo, source, total_steps=48, seed=0)
+    path = tmp_path / f"{algo}.zip"
+    model.save(path)
+    target = FlatFeatures(HouseEnv(layout="paper", max_behaviors=6))
+    tuned, episodes = fine_tune_sb3(algo, path, target, total_steps=36, seed=0)
+    assert _steps_taken(tuned) == 36  # the target budget counts from 0 again
+    assert episodes and sum(e.behaviors for e in episodes) <= 36
+    # The pre-trained weights are the start: before fine-tuning they act alike.
+    obs, _ = target.reset(seed=3)
+    fresh = make_sb3(algo, target, seed=5)
+    loaded = type(fresh).load(path, env=target)
+    assert loaded.predict(obs, deterministic=True)[0] == model.predict(obs, deterministic=True)[0]
 
 
 def test_maskable_ppo_uses_the_wrappers_action_masks():

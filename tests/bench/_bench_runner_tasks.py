@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import os
+import signal
 import time
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
-from wrra.bench.results import EpisodeRow
+from wrra.bench.schema import EpisodeRow
 
 
 @dataclass(frozen=True)
@@ -17,6 +20,9 @@ class Spec:
     episodes: int = 3
     fail: bool = False
     delay: float = 0.0
+    die_once: str = ""
+    """A marker file: the first attempt creates it and kills its own worker (SIGKILL)."""
+    die_always: bool = False
 
 
 def make_rows(spec: Spec) -> list[EpisodeRow]:
@@ -24,6 +30,10 @@ def make_rows(spec: Spec) -> list[EpisodeRow]:
     if spec.fail:
         raise RuntimeError(f"boom on seed {spec.seed}")
     time.sleep(spec.delay)
+    if spec.die_always or (spec.die_once and not Path(spec.die_once).exists()):
+        if spec.die_once:
+            Path(spec.die_once).touch()
+        os.kill(os.getpid(), signal.SIGKILL)  # the worker dies mid-run
     rng = np.random.default_rng(spec.seed)
     rows, total = [], 0
     for episode in range(spec.episodes):

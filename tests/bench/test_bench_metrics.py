@@ -19,9 +19,10 @@ from wrra.bench.metrics import (
     moving_average,
     normalized_area_under_curve,
     spl,
-    student_t_quantile,
+    t_half_width,
     time_to_threshold,
-    transfer_ratio,
+    time_to_threshold_ratio,
+    total_reward_ratio,
 )
 
 # --- SPL ----------------------------------------------------------------------------
@@ -46,9 +47,9 @@ def test_spl_values_and_edge_cases(success, p, ell, expected):
 
 @pytest.mark.parametrize("bad", [-1.0, math.nan, math.inf])
 def test_spl_rejects_bad_lengths_naming_the_argument(bad):
-    with pytest.raises(MetricInputError, match="path_length"):
+    with pytest.raises(ValueError, match="path_length"):
         spl(True, bad, 1.0)
-    with pytest.raises(MetricInputError, match="oracle_length"):
+    with pytest.raises(ValueError, match="oracle_length"):
         spl(True, 1.0, bad)
 
 
@@ -170,11 +171,38 @@ def test_asymptotic_performance():
 
 
 @pytest.mark.parametrize(
-    ("a_t", "a_s", "expected"),
-    [(3.0, 2.0, 0.5), (2.0, 2.0, 0.0), (1.0, 4.0, -0.75), (0.0, 0.0, 0.0), (1.0, 0.0, math.inf)],
+    ("total_t", "total_s", "expected"),
+    [(3.0, 2.0, 1.5), (2.0, 2.0, 1.0), (1.0, 4.0, 0.25), (1.0, 0.0, math.inf)],
 )
-def test_transfer_ratio(a_t, a_s, expected):
-    assert transfer_ratio(a_t, a_s) == expected
+def test_total_reward_ratio_is_transfer_over_scratch(total_t, total_s, expected):
+    assert total_reward_ratio(total_t, total_s) == expected
+
+
+def test_total_reward_ratio_of_nothing_over_nothing_is_undefined():
+    assert math.isnan(total_reward_ratio(0.0, 0.0))
+    with pytest.raises(MetricInputError, match="total_scratch"):
+        total_reward_ratio(1.0, -1.0)
+
+
+@pytest.mark.parametrize(
+    ("scratch", "transfer", "expected"),
+    [(400.0, 100.0, 4.0), (50.0, 100.0, 0.5), (math.inf, 10.0, math.inf), (10.0, math.inf, 0.0)],
+)
+def test_time_to_threshold_ratio_is_scratch_over_transfer(scratch, transfer, expected):
+    assert time_to_threshold_ratio(scratch, transfer) == expected
+
+
+def test_time_to_threshold_ratio_when_neither_learns_is_undefined():
+    assert math.isnan(time_to_threshold_ratio(math.inf, math.inf))
+    with pytest.raises(MetricInputError, match="cost_transfer"):
+        time_to_threshold_ratio(1.0, math.nan)
+
+
+def test_threshold_ratio_on_hand_made_curves():
+    steps = [10, 20, 30, 40]
+    scratch = time_to_threshold(steps, [0, 0, 1, 1], threshold=1.0, window=2)  # 40
+    transfer = time_to_threshold(steps, [1, 1, 1, 1], threshold=1.0, window=2)  # 20
+    assert time_to_threshold_ratio(scratch, transfer) == 2.0
 
 
 def test_moving_average_uses_the_episodes_seen_so_far():
@@ -222,26 +250,10 @@ def test_estimate_format():
     assert Estimate(math.inf, math.nan, 3).format() == "∞"
 
 
-@pytest.mark.parametrize(
-    ("p", "df", "table"),
-    [
-        (0.975, 1, 12.706),
-        (0.975, 2, 4.303),
-        (0.975, 4, 2.776),
-        (0.975, 9, 2.262),
-        (0.975, 30, 2.042),
-        (0.95, 5, 2.015),
-        (0.995, 10, 3.169),
-        (0.975, 100000, 1.960),
-    ],
-)
-def test_student_t_quantile_matches_printed_tables(p, df, table):
-    assert student_t_quantile(p, df) == pytest.approx(table, abs=6e-4)
-    assert student_t_quantile(1 - p, df) == pytest.approx(-table, abs=6e-4)
-
-
-@settings(max_examples=40, deadline=None)
-@given(st.floats(0.51, 0.9995), st.integers(1, 200))
-def test_student_t_quantile_agrees_with_scipy(p, df):
-    stats = pytest.importorskip("scipy.stats")
-    assert student_t_quantile(p, df) == pytest.approx(stats.t.ppf(p, df), rel=1e-9)
+def test_t_half_width_is_scipys_quantile_times_the_standard_error():
+    # t(0.975, 4) = 2.776 from a printed table
+    assert float(t_half_width(1.0, 5)) == pytest.approx(2.776 / math.sqrt(5), abs=1e-3)
+    widths = t_half_width([1.0, 2.0, 1.0], [1, 2, 31])
+    assert math.isnan(widths[0])
+    assert widths[1] == pytest.approx(12.706 * 2.0 / math.sqrt(2), abs=1e-3)
+    assert widths[2] == pytest.approx(2.042 / math.sqrt(31), abs=1e-3)

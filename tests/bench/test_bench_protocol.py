@@ -1,15 +1,25 @@
-"""A tiny end-to-end transfer benchmark of every method; its files and rows."""
+"""A tiny end-to-end transfer benchmark of every method: fairness, files and resuming."""
 
 from __future__ import annotations
 
-import csv
-import json
+from collections import defaultdict
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
 
-from wrra.bench.protocol import METHODS, RunTask, TransferProtocol, make_tasks, run_task
-from wrra.bench.results import COLUMNS, read_rows
+from wrra.bench.files import read_results_json, read_rows
+from wrra.bench.protocol import (
+    BASELINE_OF,
+    METHODS,
+    SB3_METHODS,
+    SB3_TRANSFER_METHODS,
+    RunTask,
+    TransferProtocol,
+    make_rounds,
+    run_task,
+)
+from wrra.bench.runner import run_tasks
 from wrra.bench.transfer import run_transfer_benchmark
 from wrra.errors import ConfigError
 
@@ -35,69 +45,121 @@ def tiny_run(tmp_path_factory) -> Path:
     return out
 
 
-def test_every_method_writes_well_formed_rows(tiny_run: Path):
+def _runs(rows):
+    runs = defaultdict(list)
+    for r in rows:
+        runs[(r.method, r.phase)].append(r)
+    return runs
+
+
+def test_every_method_runs_on_every_target(tiny_run: Path):
     rows = read_rows(tiny_run / "results.csv")
-    assert {r.method for r in rows} == set(METHODS)
-    with open(tiny_run / "results.csv", newline="", encoding="utf-8") as fh:
-        assert tuple(next(csv.reader(fh))) == COLUMNS
-    for r in rows:
-        assert r.behaviors >= 1 and r.ticks >= 0 and r.path_length >= 0.0
-        assert 0.0 <= r.spl <= 1.0
-        assert r.spl == 0.0 or r.success
-        assert r.phase in ("source", "target")
-    # Source rows belong to the transfer method only.
-    assert {r.method for r in rows if r.phase == "source"} == {"two-level-transfer"}
-    json_rows = json.loads((tiny_run / "results.json").read_text(encoding="utf-8"))
-    assert len(json_rows["rows"]) == len(rows)
+    assert {r.method for r in rows if r.phase == "target"} == set(METHODS)
+    # Source runs: the transfer methods only, each pre-trained on the source houses.
+    assert {r.method for r in rows if r.phase == "source"} == set(BASELINE_OF)
+    runs = _runs(rows)
+    for method in ("random", "oracle", "two-level-transfer"):
+        assert len(runs[(method, "target")]) == TINY["target_episodes"]
 
 
-def test_behavior_steps_accumulate_within_each_run(tiny_run: Path):
-    rows = read_rows(tiny_run / "results.json")
-    runs: dict = {}
-    for r in rows:
-        runs.setdefault((r.method, r.seed, r.house, r.phase), []).append(r)
-    for key, rs in runs.items():
-        rs.sort(key=lambda r: r.episode)
-        if key[0] in ("dqn", "ppo", "maskable-ppo"):
-            # SB3 counts steps over its whole learn() call; they only grow.
-            steps = [r.behavior_steps for r in rs]
-            assert steps == sorted(steps)
-            continue
-        total = 0
-        for r in rs:
-            total += r.behaviors
-            assert r.behavior_steps == total
+def test_sb3_transfer_agents_get_the_same_source_budget_as_two_level_sarsa(tiny_run: Path):
+    runs = _runs(read_rows(tiny_run / "results.json"))
+    budget = sum(r.behaviors for r in runs[("two-level-transfer", "source")])
+    for method in SB3_TRANSFER_METHODS:
+        assert sum(r.behaviors for r in runs[(method, "source")]) == budget, method
+        assert (tiny_run / "policies" / "seed-0" / f"{SB3_TRANSFER_METHODS[method]}.zip").exists()
+    for method in [*SB3_METHODS, *SB3_TRANSFER_METHODS]:
+        # N steps means N: no finished episode ends past the budget.
+        assert runs[(method, "target")][-1].behavior_steps <= TINY["sb3_steps"], method
 
 
-def test_summary_and_plot_are_written(tiny_run: Path):
+def test_results_files_summary_and_plots_are_written(tiny_run: Path):
+    rows = read_rows(tiny_run / "results.csv")
+    assert read_rows(tiny_run / "results.json") == rows
+    per_run = [r for p in sorted((tiny_run / "runs").glob("*.json")) for r in read_rows(p)]
+    assert sorted(per_run, key=repr) == sorted(rows, key=repr)
     text = (tiny_run / "summary.md").read_text(encoding="utf-8")
     for method in METHODS:
         assert f"| {method} |" in text
-    assert "## Cost" in text
-    assert (tiny_run / "curves.png").read_bytes()[:4] == b"\x89PNG"
-    assert (tiny_run / "policies" / "seed-0" / "policy.json").exists()
+    for heading in ("## Goals", "## Cost", "target steps to 0.9", "total steps to 0.9"):
+        assert heading in text
+    for name in ("curves.png", "curves_total.png"):
+        assert (tiny_run / name).read_bytes()[:4] == b"\x89PNG"
+
+
+def test_resume_reuses_every_finished_run(tiny_run: Path, tmp_path: Path):
+    out = tmp_path / "again"
+    out.mkdir()
+    for p in (tiny_run / "runs").glob("*.json"):
+        (out / "runs").mkdir(exist_ok=True)
+        (out / "runs" / p.name).write_bytes(p.read_bytes())
+    (out / "policies").symlink_to(tiny_run / "policies")
+    # One run was lost: only it runs again.
+    lost = out / "runs" / "target-random-seed0-house0.json"
+    lost.unlink()
+    protocol = TransferProtocol(**TINY)
+    report = run_transfer_benchmark(protocol, out, backend="serial", progress=False, resume=True)
+    assert not report.failed
+    assert report.reused == len(list((tiny_run / "runs").glob("*.json"))) - 1
+    assert lost.exists()
+
+    # The same rows (a rerun only takes another wall time).
+    def timeless(rows):
+        return [replace(r, wall_time=0.0) for r in rows]
+
+    assert timeless(read_rows(out / "results.csv")) == timeless(read_rows(tiny_run / "results.csv"))
+    with pytest.raises(ConfigError, match=r"other settings .*target_episodes"):
+        run_transfer_benchmark(
+            replace(protocol, target_episodes=3), out, backend="serial", resume=True
+        )
+
+
+def test_per_run_files_hold_their_settings(tiny_run: Path):
+    settings, rows = read_results_json(tiny_run / "runs" / "source-dqn-transfer-seed0-house-1.json")
+    assert settings["run"] == "source-dqn-transfer-seed0-house-1"
+    assert settings["budget"] == sum(r.behaviors for r in rows)
+    assert settings["protocol"]["seeds"] == TINY["seeds"]
 
 
 def test_a_failed_run_is_reported_and_the_others_are_written(tmp_path: Path):
     protocol = TransferProtocol(**{**TINY, "methods": ("random", "two-level-transfer")})
-    # The transfer run needs its source policy: remove it between the two rounds by
-    # pointing the target runs at an empty folder.
-    first, second = make_tasks(protocol, tmp_path / "nowhere")
-    assert all(t.phase == "source" or t.method != "two-level-transfer" for t in first)
     broken = RunTask("two-level-transfer", 0, 0, protocol, str(tmp_path / "empty"))
     with pytest.raises(FileNotFoundError):
         run_task(broken)
-    from wrra.bench.runner import run_tasks
-
-    results = run_tasks(run_task, [broken, first[-1]], backend="serial", progress=False)
+    (random_task,) = [t for t in make_rounds(protocol, tmp_path, 0) if t.method == "random"]
+    results = run_tasks(run_task, [broken, random_task], backend="serial", progress=False)
     assert results[0].error is not None and results[1].ok
     assert "two-level-transfer seed 0" in str(results[0].task)
 
 
-def test_protocol_rejects_unknown_methods_and_bad_counts():
+def test_rounds_order_the_runs_by_what_they_need(tmp_path: Path):
+    protocol = TransferProtocol(**{**TINY, "seeds": 2, "sb3_source_multiplier": 2.5})
+    first = make_rounds(protocol, tmp_path, 0)
+    assert {t.method for t in first if t.phase == "source"} == {"two-level-transfer"}
+    assert not any(t.method in BASELINE_OF and t.phase == "target" for t in first)
+    second = make_rounds(protocol, tmp_path, 1, source_steps={0: 10, 1: 7})
+    budgets = {(t.method, t.seed): t.budget for t in second if t.phase == "source"}
+    assert budgets[("dqn-transfer", 0)] == 25 and budgets[("ppo-transfer", 1)] == 18
+    assert {t.method for t in second if t.phase == "target"} == {"two-level-transfer"}
+    third = make_rounds(protocol, tmp_path, 2)
+    assert {t.method for t in third} == set(SB3_TRANSFER_METHODS)
+
+
+def test_targets_from_families_or_layout_files():
+    protocol = TransferProtocol(**{**TINY, "target_houses": 2})
+    assert protocol.targets() == (("eval", 0), ("eval", 1))
+    own = TransferProtocol(**{**TINY, "target_layouts": ("paper", "my.json")})
+    assert own.targets() == ("paper", "my.json")
+
+
+def test_protocol_rejects_unknown_methods_bad_counts_and_seen_targets():
     with pytest.raises(ConfigError, match="methods"):
         TransferProtocol(methods=("a-star",))
     with pytest.raises(ConfigError, match="seeds"):
         TransferProtocol(seeds=0)
-    with pytest.raises(ConfigError, match="target_layout"):
-        TransferProtocol(target_layout="paper", target_houses=3)
+    with pytest.raises(ConfigError, match="source family"):
+        TransferProtocol(target_families=("train",))
+    with pytest.raises(ConfigError, match="unknown layout family 'kitchen'"):
+        TransferProtocol(target_families=("kitchen",))
+    with pytest.raises(ConfigError, match="sb3_source_multiplier"):
+        TransferProtocol(sb3_source_multiplier=0)

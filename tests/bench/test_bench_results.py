@@ -10,7 +10,6 @@ from dataclasses import replace
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
 from wrra.bench.results import (
     COLUMNS,
     EpisodeRow,

@@ -19,7 +19,7 @@ def expected(tasks):
     return [make_rows(t) for t in tasks]
 
 
-@pytest.mark.parametrize("backend", ["serial", "loky"])
+@pytest.mark.parametrize("backend", ["serial", "processes"])
 def test_backends_return_every_tasks_rows_in_task_order(backend):
     results = run_tasks(make_rows, TASKS, jobs=2, backend=backend, progress=False)
     assert [r.task for r in results] == TASKS
@@ -27,14 +27,37 @@ def test_backends_return_every_tasks_rows_in_task_order(backend):
     assert all(r.ok and r.error is None for r in results)
 
 
-def test_loky_and_serial_give_the_same_rows():
+def test_processes_and_serial_give_the_same_rows():
     serial = run_tasks(make_rows, TASKS, backend="serial", progress=False)
-    loky = run_tasks(make_rows, TASKS, jobs=2, backend="loky", progress=False)
-    assert collect_rows(serial) == collect_rows(loky)
-    assert len(collect_rows(loky)) == 3 * len(TASKS)
+    local = run_tasks(make_rows, TASKS, jobs=2, backend="loky", progress=False)  # the alias
+    assert collect_rows(serial) == collect_rows(local)
+    assert len(collect_rows(local)) == 3 * len(TASKS)
 
 
-@pytest.mark.parametrize("backend", ["serial", "loky"])
+def test_a_killed_worker_costs_only_its_run_which_is_retried(tmp_path):
+    marker = str(tmp_path / "died")
+    tasks = [Spec("m", s, delay=0.2) for s in range(5)]
+    tasks[2] = Spec("m", 2, delay=0.2, die_once=marker)
+    seen = []
+    results = run_tasks(
+        make_rows, tasks, jobs=2, backend="processes", progress=False, on_result=seen.append
+    )
+    assert (tmp_path / "died").exists()  # the worker really was killed mid-run
+    assert all(r.ok for r in results), [r.describe() for r in results]
+    assert [list(r.rows) for r in results] == expected(tasks)
+    assert [r.attempts for r in results] == [1, 1, 2, 1, 1]
+    assert sorted(r.task.seed for r in seen) == [0, 1, 2, 3, 4]  # each reported once
+
+
+def test_a_task_that_always_kills_its_worker_fails_after_the_retries():
+    tasks = [Spec("m", 0), Spec("m", 1, die_always=True), Spec("m", 2)]
+    results = run_tasks(make_rows, tasks, jobs=2, backend="processes", progress=False, retries=1)
+    assert results[0].ok and results[2].ok
+    assert results[1].error.startswith("WorkerLost: the worker running it died (exit code -9)")
+    assert results[1].attempts == 2
+
+
+@pytest.mark.parametrize("backend", ["serial", "processes"])
 def test_a_failing_task_is_reported_while_the_others_finish(backend):
     tasks = [Spec("m", 0), Spec("m", 1, fail=True), Spec("m", 2)]
     results = run_tasks(make_rows, tasks, jobs=2, backend=backend, progress=False)
@@ -47,7 +70,7 @@ def test_a_failing_task_is_reported_while_the_others_finish(backend):
     assert collect_rows(results) == make_rows(tasks[0]) + make_rows(tasks[2])
 
 
-@pytest.mark.parametrize("backend", ["serial", "loky", "ray"])
+@pytest.mark.parametrize("backend", ["serial", "processes", "ray"])
 def test_no_tasks_give_no_results_without_starting_workers(backend, monkeypatch):
     monkeypatch.setitem(sys.modules, "ray", None)  # Ray must not even be imported
     assert run_tasks(make_rows, [], jobs=2, backend=backend, progress=False) == []
@@ -67,7 +90,8 @@ def test_progress_bar_counts_runs(capsys):
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
-        ({"backend": "dask"}, "backend must be one of serial, loky, ray"),
+        ({"backend": "dask"}, "backend must be one of serial, processes, loky, ray"),
+        ({"retries": -1}, "retries must be an integer >= 0"),
         ({"jobs": 0}, "jobs must be a positive integer or -1"),
         ({"jobs": 2.0}, "jobs must be"),
     ],

@@ -8,6 +8,7 @@ benchmark treats every method alike.
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import replace
 from typing import Any
@@ -18,9 +19,49 @@ from wrra.relational.logic import Atom, Situation
 from wrra.relational.records import EpisodeRecord
 from wrra.relational.vocabulary import EXPLORATION, FIND_DOOR
 
-__all__ = ["OracleAgent", "PolicyAgent", "evaluate_agent", "oracle_path_length", "run_episodes"]
+__all__ = [
+    "OracleAgent",
+    "PolicyAgent",
+    "evaluate_agent",
+    "oracle_path_length",
+    "run_episodes",
+    "spl",
+]
 
 Chooser = Callable[[Any, Situation, tuple[Atom, ...]], Atom]
+
+
+def spl(success: bool, path_length: float, oracle_length: float) -> float:
+    """Success weighted by path length, S·ℓ/max(p, ℓ) (Anderson et al. 2018).
+
+    Args:
+        success: whether the episode reached the target (ground truth).
+        path_length: p, the length in metres the robot travelled.
+        oracle_length: ℓ, the shortest path length in metres (the oracle's).
+
+    Returns:
+        0 for a failure. For a success, ℓ/max(p, ℓ), which is 1 when the robot was
+        no longer than the oracle. Edge cases: with ℓ = 0 and p = 0 (started in a
+        target room and did not move) the value is 1; with ℓ = 0 and p > 0 it is 0,
+        as the formula gives (every metre travelled was unnecessary).
+
+    Raises:
+        ValueError: a length is negative or not finite.
+
+    >>> spl(True, 12.0, 9.0)
+    0.75
+    >>> spl(True, 0.0, 0.0), spl(True, 3.0, 0.0), spl(False, 5.0, 5.0)
+    (1.0, 0.0, 0.0)
+    """
+    for name, value in (("path_length", path_length), ("oracle_length", oracle_length)):
+        if not math.isfinite(value) or value < 0:
+            raise ValueError(f"spl: {name} must be a finite length >= 0, got {value!r}")
+    if not success:
+        return 0.0
+    longest = max(path_length, oracle_length)
+    if longest == 0.0:
+        return 1.0
+    return float(oracle_length / longest)
 
 
 class OracleAgent:
@@ -113,8 +154,6 @@ def evaluate_agent(env: Any, agent: Chooser, episodes: int, seed: int = 0) -> li
     """Run ``agent`` for ``episodes`` episodes (reset seeds ``seed + i``) and return one
     dict per episode: layout, success, behaviors, path length, the oracle's path length
     (:func:`oracle_path_length`) and SPL."""
-    from wrra.bench.metrics import spl
-
     rows = []
     for i in range(episodes):
         # One at a time: with a house family every reset may bring another layout.

@@ -1,20 +1,34 @@
 """stable-baselines3 agents (DQN, PPO, MaskablePPO) on :class:`FlatFeatures`.
 
-They learn with the libraries' own ``learn``; a callback records one
-:class:`~wrra.relational.sarsa.EpisodeRecord`-like dict per finished episode from the
-env's ``info`` so that their learning curves are comparable with the tabular
-learners', step for step. torch and SB3 are imported here only.
+They learn with the libraries' own ``learn``; a callback turns each finished episode's
+``info`` into an :class:`~wrra.relational.records.EpisodeRecord`, the record type of
+every learner here, so their learning curves compare with the tabular learners' step
+for step. A budget of N behavior steps means N env steps: PPO's rollout length is
+chosen to divide N (:func:`rollout_steps`). A model saved after training on source
+houses is fine-tuned on a target with :func:`fine_tune_sb3`; the flat features mean
+the same in every house, so the network's inputs keep their meaning. torch and SB3
+are imported here only.
 """
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any
 
 import gymnasium
 
-__all__ = ["SB3_ALGOS", "SB3Episode", "make_sb3", "train_sb3"]
+from wrra.relational.records import EpisodeRecord
+
+__all__ = [
+    "FINE_TUNE",
+    "SB3_ALGOS",
+    "fine_tune_sb3",
+    "load_sb3",
+    "make_sb3",
+    "rollout_steps",
+    "train_sb3",
+]
 
 SB3_ALGOS: tuple[str, ...] = ("dqn", "ppo", "maskable_ppo")
 
@@ -46,19 +60,55 @@ _DEFAULTS: dict[str, dict[str, Any]] = {
 _DEFAULTS["maskable_ppo"] = dict(_DEFAULTS["ppo"])
 
 
-@dataclass(frozen=True, slots=True)
-class SB3Episode:
-    """One finished training episode of an SB3 agent."""
+#: Changes for fine-tuning a pre-trained model: DQN starts from little exploration,
+#: since its network already acts; PPO keeps its own entropy bonus.
+FINE_TUNE: dict[str, dict[str, Any]] = {
+    "dqn": {"exploration_initial_eps": 0.2, "exploration_final_eps": 0.05},
+    "ppo": {},
+    "maskable_ppo": {},
+}
 
-    episode: int
-    return_: float
-    success: bool
-    behaviors: int
-    ticks: int
-    path_length: float
-    route_length: float
-    behavior_steps: int
-    """Behavior steps of the whole run up to and including this episode."""
+
+def rollout_steps(total_steps: int, preferred: int = 128, smallest: int = 16) -> int:
+    """PPO's ``n_steps`` for a budget: the largest divisor of ``total_steps`` up to
+    ``preferred`` (at least ``smallest``), so ``learn`` runs exactly ``total_steps``;
+    else ``preferred``, and the last partial rollout is stopped at the budget.
+
+    >>> rollout_steps(400), rollout_steps(2000), rollout_steps(64), rollout_steps(7919)
+    (100, 125, 64, 128)
+    """
+    if total_steps <= preferred:
+        return max(1, int(total_steps))
+    for d in range(preferred, smallest - 1, -1):
+        if total_steps % d == 0:
+            return d
+    return preferred
+
+
+def _algo_class(algo: str) -> Any:
+    _require_sb3()
+    if algo not in SB3_ALGOS:
+        raise ValueError(f"unknown SB3 algorithm {algo!r}; expected one of {SB3_ALGOS}")
+    if algo == "dqn":
+        from stable_baselines3 import DQN
+
+        return DQN
+    if algo == "ppo":
+        from stable_baselines3 import PPO
+
+        return PPO
+    from sb3_contrib import MaskablePPO
+
+    return MaskablePPO
+
+
+def _budget_settings(algo: str, total_steps: int | None) -> dict[str, Any]:
+    if algo == "dqn" or total_steps is None:
+        return {}
+    n_steps = rollout_steps(total_steps)
+    # Minibatches that split the rollout evenly (SB3 warns about a ragged last one).
+    batch = next((d for d in range(64, 7, -1) if n_steps % d == 0), min(64, n_steps))
+    return {"n_steps": n_steps, "batch_size": batch}
 
 
 def _require_sb3() -> None:
@@ -72,66 +122,118 @@ def _require_sb3() -> None:
         ) from exc
 
 
-def make_sb3(algo: str, env: gymnasium.Env, seed: int, **overrides: Any):
+def make_sb3(
+    algo: str, env: gymnasium.Env, seed: int, total_steps: int | None = None, **overrides: Any
+):
     """A fresh SB3 model of ``algo`` (``"dqn"``, ``"ppo"`` or ``"maskable_ppo"``) on ``env``.
 
     ``env`` must be a :class:`~wrra.relational.wrappers.FlatFeatures` env (or any env
-    with ``action_masks()`` for MaskablePPO). Keyword overrides replace the defaults.
+    with ``action_masks()`` for MaskablePPO). With ``total_steps`` PPO's rollout fits
+    that budget. Keyword overrides replace the defaults.
     """
-    _require_sb3()
-    if algo not in SB3_ALGOS:
-        raise ValueError(f"unknown SB3 algorithm {algo!r}; expected one of {SB3_ALGOS}")
+    cls = _algo_class(algo)
     import torch
 
     # One thread per agent: benchmark runs are parallel across processes instead.
     torch.set_num_threads(1)
-    kwargs = {**_DEFAULTS[algo], **overrides}
-    if algo == "dqn":
-        from stable_baselines3 import DQN
-
-        return DQN("MlpPolicy", env, seed=seed, verbose=0, device="cpu", **kwargs)
-    if algo == "ppo":
-        from stable_baselines3 import PPO
-
-        return PPO("MlpPolicy", env, seed=seed, verbose=0, device="cpu", **kwargs)
-    from sb3_contrib import MaskablePPO
-
-    return MaskablePPO("MlpPolicy", env, seed=seed, verbose=0, device="cpu", **kwargs)
+    kwargs = {**_DEFAULTS[algo], **_budget_settings(algo, total_steps), **overrides}
+    return cls("MlpPolicy", env, seed=seed, verbose=0, device="cpu", **kwargs)
 
 
-def _episode_callback(on_episode: Callable[[SB3Episode], None]):
+def load_sb3(
+    algo: str,
+    path: str | os.PathLike[str],
+    env: gymnasium.Env,
+    seed: int,
+    total_steps: int | None = None,
+    **overrides: Any,
+):
+    """A model saved by ``model.save(path)``, on ``env``, ready for more ``learn``.
+
+    The replay buffer (DQN) is not saved, so it starts empty; PPO's rollout is fitted
+    to ``total_steps``; ``overrides`` replace saved settings (see :data:`FINE_TUNE`).
+    """
+    cls = _algo_class(algo)
+    import torch
+
+    torch.set_num_threads(1)
+    kwargs = {**_budget_settings(algo, total_steps), **overrides}
+    model = cls.load(path, env=env, device="cpu", **kwargs)
+    # load() applies the overrides before building the model (DQN's exploration
+    # schedule, PPO's rollout buffer), so they take effect.
+    model.set_random_seed(seed)
+    return model
+
+
+def _record(index: int, total: float, info: dict[str, Any], truncated: bool) -> EpisodeRecord:
+    return EpisodeRecord(
+        episode=index,
+        episode_return=total,
+        success=bool(info.get("success", False)),
+        behaviors=int(info.get("behaviors", 0)),
+        ticks=int(info.get("total_ticks", 0)),
+        path_length=float(info.get("total_path_length", 0.0)),
+        n_abstract=0,
+        n_ground=0,
+        seed=None,
+        truncated=truncated,
+    )
+
+
+def _episode_callback(on_episode: Callable[[EpisodeRecord], None], total_steps: int):
     from stable_baselines3.common.callbacks import BaseCallback
 
     class _Recorder(BaseCallback):
-        """Turns finished episodes in ``infos`` into :class:`SB3Episode` values."""
+        """Records finished episodes from ``infos``; stops at exactly ``total_steps``."""
 
         def __init__(self) -> None:
             super().__init__()
             self.episodes = 0
             self.returns = 0.0
+            self.start = 0
+            self.last_info: dict[str, Any] = {}
+
+        def _on_training_start(self) -> None:
+            self.start = int(self.num_timesteps)
 
         def _on_step(self) -> bool:
-            rewards = self.locals["rewards"]
-            self.returns += float(rewards[0])
+            self.returns += float(self.locals["rewards"][0])
+            info = self.locals["infos"][0]
+            self.last_info = info
             if bool(self.locals["dones"][0]):
-                info = self.locals["infos"][0]
-                on_episode(
-                    SB3Episode(
-                        episode=self.episodes,
-                        return_=self.returns,
-                        success=bool(info.get("success", False)),
-                        behaviors=int(info.get("behaviors", 0)),
-                        ticks=int(info.get("total_ticks", 0)),
-                        path_length=float(info.get("total_path_length", 0.0)),
-                        route_length=float(info.get("route_length", 0.0)),
-                        behavior_steps=int(self.num_timesteps),
-                    )
-                )
+                truncated = bool(info.get("TimeLimit.truncated", False))
+                on_episode(_record(self.episodes, self.returns, info, truncated))
                 self.episodes += 1
                 self.returns = 0.0
-            return True
+                self.last_info = {}
+            # Only a rollout longer than the budget's remainder reaches this.
+            return int(self.num_timesteps) - self.start < total_steps
+
+        def unfinished(self) -> EpisodeRecord | None:
+            """The episode the budget cut short, if any (not a success)."""
+            if not self.last_info:
+                return None
+            return _record(self.episodes, self.returns, {**self.last_info, "success": False}, True)
 
     return _Recorder()
+
+
+def _learn(
+    model: Any, total_steps: int, on_episode, with_unfinished: bool = False
+) -> list[EpisodeRecord]:
+    episodes: list[EpisodeRecord] = []
+
+    def record(ep: EpisodeRecord) -> None:
+        episodes.append(ep)
+        if on_episode is not None:
+            on_episode(ep)
+
+    callback = _episode_callback(record, int(total_steps))
+    model.learn(total_timesteps=int(total_steps), callback=callback, reset_num_timesteps=True)
+    last = callback.unfinished() if with_unfinished else None
+    if last is not None:
+        record(last)
+    return episodes
 
 
 def train_sb3(
@@ -139,22 +241,33 @@ def train_sb3(
     env: gymnasium.Env,
     total_steps: int,
     seed: int,
-    on_episode: Callable[[SB3Episode], None] | None = None,
+    on_episode: Callable[[EpisodeRecord], None] | None = None,
+    with_unfinished: bool = False,
     **overrides: Any,
-) -> tuple[Any, list[SB3Episode]]:
-    """Train ``algo`` on ``env`` for ``total_steps`` behavior steps.
+) -> tuple[Any, list[EpisodeRecord]]:
+    """Train a fresh ``algo`` model on ``env`` for exactly ``total_steps`` behavior steps.
 
-    Returns the model and the episodes that finished during training, in order.
+    Returns the model and the episodes that finished during training, in order; with
+    ``with_unfinished`` also the last episode the budget cut short (a failure marked
+    truncated), so that the records' behaviors add up to ``total_steps``.
     """
     if total_steps < 1:
         raise ValueError(f"train_sb3: total_steps must be >= 1, got {total_steps}")
-    episodes: list[SB3Episode] = []
+    model = make_sb3(algo, env, seed, total_steps=total_steps, **overrides)
+    return model, _learn(model, total_steps, on_episode, with_unfinished)
 
-    def record(ep: SB3Episode) -> None:
-        episodes.append(ep)
-        if on_episode is not None:
-            on_episode(ep)
 
-    model = make_sb3(algo, env, seed, **overrides)
-    model.learn(total_timesteps=int(total_steps), callback=_episode_callback(record))
-    return model, episodes
+def fine_tune_sb3(
+    algo: str,
+    path: str | os.PathLike[str],
+    env: gymnasium.Env,
+    total_steps: int,
+    seed: int,
+    on_episode: Callable[[EpisodeRecord], None] | None = None,
+) -> tuple[Any, list[EpisodeRecord]]:
+    """Load a pre-trained ``algo`` model and go on learning on ``env`` with its own
+    ``learn`` for exactly ``total_steps`` steps (settings of :data:`FINE_TUNE`)."""
+    if total_steps < 1:
+        raise ValueError(f"fine_tune_sb3: total_steps must be >= 1, got {total_steps}")
+    model = load_sb3(algo, path, env, seed, total_steps=total_steps, **FINE_TUNE[algo])
+    return model, _learn(model, total_steps, on_episode)

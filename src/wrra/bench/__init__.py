@@ -1,11 +1,20 @@
 """Benchmark harness: result rows and files, transfer metrics, plots and parallel runs.
 
-Importing it costs numpy only; matplotlib, joblib, tqdm and Ray are imported by the
-functions that use them.
+- :mod:`wrra.bench.schema`: the result row, validated once on construction;
+- :mod:`wrra.bench.files`: rows to and from CSV and JSON;
+- :mod:`wrra.bench.summary`: the per-method summary and its markdown table;
+- :mod:`wrra.bench.metrics`: Taylor & Stone's transfer metrics, SPL, intervals;
+- :mod:`wrra.bench.plots`: learning curves in small multiples;
+- :mod:`wrra.bench.runner`: independent runs on local workers or Ray;
+- :mod:`wrra.bench.protocol` and :mod:`wrra.bench.transfer`: the transfer benchmark.
+
+Importing this package costs numpy and scipy; matplotlib, tqdm and Ray are imported
+by the functions that use them.
 """
 
 from __future__ import annotations
 
+from wrra.bench.files import read_rows, write_csv, write_json, write_results
 from wrra.bench.metrics import (
     Estimate,
     MetricInputError,
@@ -16,24 +25,11 @@ from wrra.bench.metrics import (
     moving_average,
     normalized_area_under_curve,
     spl,
-    student_t_quantile,
     time_to_threshold,
-    transfer_ratio,
+    time_to_threshold_ratio,
+    total_reward_ratio,
 )
 from wrra.bench.plots import CurveBand, curve_bands, plot_curves, plot_learning_curve
-from wrra.bench.results import (
-    COLUMNS,
-    PHASES,
-    EpisodeRow,
-    MethodSummary,
-    ResultsFormatError,
-    read_rows,
-    summarize,
-    write_csv,
-    write_json,
-    write_results,
-    write_summary_md,
-)
 from wrra.bench.runner import (
     BACKENDS,
     MissingExtraError,
@@ -42,6 +38,8 @@ from wrra.bench.runner import (
     failures,
     run_tasks,
 )
+from wrra.bench.schema import COLUMNS, PHASES, EpisodeRow, ResultsFormatError
+from wrra.bench.summary import MethodSummary, summarize, write_summary_md
 
 __all__ = [
     "BACKENDS",
@@ -69,10 +67,10 @@ __all__ = [
     "read_rows",
     "run_tasks",
     "spl",
-    "student_t_quantile",
     "summarize",
     "time_to_threshold",
-    "transfer_ratio",
+    "time_to_threshold_ratio",
+    "total_reward_ratio",
     "write_csv",
     "write_json",
     "write_results",

@@ -12,18 +12,24 @@
 from __future__ import annotations
 
 import math
+import tempfile
 import time
 from collections import defaultdict
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import gymnasium
 import numpy as np
 
+import wrra  # noqa: F401  (registers the wrra/... ids)
+from wrra.bench.files import write_results
 from wrra.bench.metrics import mean_ci, moving_average
-from wrra.bench.protocol import TransferProtocol, make_tasks, run_task
-from wrra.bench.results import EpisodeRow
+from wrra.bench.protocol import TransferProtocol, make_rounds, run_task
 from wrra.bench.runner import collect_rows, failures, run_tasks
+from wrra.bench.schema import EpisodeRow
+from wrra.relational.config import SarsaConfig
+from wrra.relational.sarsa import TwoLevelSarsa
 
 __all__ = ["LearningReport", "learner_cost", "run_learning_benchmark", "steps_to_criterion"]
 
@@ -105,12 +111,6 @@ def _first_success(runs, method) -> dict[str, Any]:
 def learner_cost(episodes: int = 30, seed: int = 0, env_id: str = "wrra/PaperHouse-v0"):
     """Seconds spent in the learner (act + update) and in ``env.step`` over the same
     learning episodes."""
-    import gymnasium
-
-    import wrra  # noqa: F401
-    from wrra.relational.config import SarsaConfig
-    from wrra.relational.sarsa import TwoLevelSarsa
-
     env = gymnasium.make(env_id)
     agent = TwoLevelSarsa(SarsaConfig(seed=seed))
     t_agent = t_env = 0.0
@@ -139,20 +139,17 @@ def run_learning_benchmark(
     source_episodes: int = 300,
     source_houses: int = 40,
     jobs: int = 1,
-    backend: str = "loky",
+    backend: str = "processes",
     progress: bool = True,
     out_dir: str | Path | None = None,
     sarsa: tuple[tuple[str, Any], ...] = (),
 ) -> LearningReport:
     """Run the three parts and report their figures (see the module docstring)."""
-    import tempfile
-
     window = 10
     methods = ("oracle", "ground-sarsa", "two-level-scratch", "two-level-transfer")
     paper = TransferProtocol(
         methods=("oracle", "two-level-scratch"),
-        target_layout="paper",
-        target_houses=1,
+        target_layouts=("paper",),
         target_episodes=paper_episodes,
         seeds=seeds,
         window=window,
@@ -170,11 +167,11 @@ def run_learning_benchmark(
     )
     with tempfile.TemporaryDirectory() as tmp:
         policy_dir = Path(out_dir) / "policies" if out_dir else Path(tmp)
-        paper_tasks, _ = make_tasks(paper, policy_dir)
-        first, second = make_tasks(transfer, policy_dir)
+        paper_tasks = make_rounds(paper, policy_dir / "paper", 0)
+        first = make_rounds(transfer, policy_dir, 0)
         kw = dict(jobs=jobs, backend=backend, progress=progress)
         results = run_tasks(run_task, [*paper_tasks, *first], **kw)
-        results += run_tasks(run_task, second, **kw)
+        results += run_tasks(run_task, make_rounds(transfer, policy_dir, 1), **kw)
     bad = failures(results)
     rows = collect_rows(results)
     paper_rows = [r for r in rows if r.house == "paper"]
@@ -243,8 +240,6 @@ def run_learning_benchmark(
         lines.append("")
         lines += [f"- failed: {r.describe()}" for r in bad]
     if out_dir is not None:
-        from wrra.bench.results import write_results
-
         write_results(rows, out_dir, settings={"benchmark": "learning"})
         (Path(out_dir) / "learning.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
     return LearningReport(tuple(lines), figures)

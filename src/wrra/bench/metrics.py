@@ -10,10 +10,11 @@ learns from scratch on the same target task:
 - time to threshold: the cost spent until the (smoothed) performance is good enough;
 - area under the curve: total performance accumulated over the cost axis;
 - asymptotic performance: the performance at the end of learning;
-- transfer ratio: the relative gain in area, (area transfer − area scratch) / area scratch.
+- time-to-threshold ratio: cost to threshold without transfer over cost with it;
+- total-reward ratio: area transfer / area scratch (the total performance gained).
 
-Confidence intervals over seeds use Student's t distribution (:func:`mean_ci`); the
-quantile is computed here, so scipy is not needed.
+Confidence intervals over seeds are Student-t intervals from :mod:`scipy.stats`
+(:func:`mean_ci`).
 
 >>> jumpstart([1, 1, 0], [0, 1, 1], first=2)
 0.5
@@ -30,7 +31,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import stats
 
+from wrra.baselines.agents import spl  # defined beside the oracle whose path is its ℓ
 from wrra.errors import WrraError
 
 __all__ = [
@@ -43,9 +46,10 @@ __all__ = [
     "moving_average",
     "normalized_area_under_curve",
     "spl",
-    "student_t_quantile",
+    "t_half_width",
     "time_to_threshold",
-    "transfer_ratio",
+    "time_to_threshold_ratio",
+    "total_reward_ratio",
 ]
 
 
@@ -54,39 +58,6 @@ class MetricInputError(WrraError, ValueError):
 
 
 ArrayLike = Sequence[float] | np.ndarray
-
-
-def spl(success: bool, path_length: float, oracle_length: float) -> float:
-    """Success weighted by path length, S·ℓ/max(p, ℓ) (Anderson et al. 2018).
-
-    Args:
-        success: whether the episode reached the target (ground truth).
-        path_length: p, the length in metres the robot travelled.
-        oracle_length: ℓ, the shortest path length in metres (the oracle's).
-
-    Returns:
-        0 for a failure. For a success, ℓ/max(p, ℓ), which is 1 when the robot was
-        no longer than the oracle. Edge cases: with ℓ = 0 and p = 0 (started in a
-        target room and did not move) the value is 1; with ℓ = 0 and p > 0 it is 0,
-        as the formula gives (every metre travelled was unnecessary).
-
-    Raises:
-        MetricInputError: a length is negative or not finite.
-
-    >>> spl(True, 12.0, 9.0)
-    0.75
-    >>> spl(True, 0.0, 0.0), spl(True, 3.0, 0.0), spl(False, 5.0, 5.0)
-    (1.0, 0.0, 0.0)
-    """
-    for name, value in (("path_length", path_length), ("oracle_length", oracle_length)):
-        if not math.isfinite(value) or value < 0:
-            raise MetricInputError(f"spl: {name} must be a finite length >= 0, got {value!r}")
-    if not success:
-        return 0.0
-    longest = max(path_length, oracle_length)
-    if longest == 0.0:
-        return 1.0
-    return float(oracle_length / longest)
 
 
 def _curve(x: ArrayLike, y: ArrayLike, where: str) -> tuple[np.ndarray, np.ndarray]:
@@ -228,23 +199,48 @@ def asymptotic_performance(y: ArrayLike, last: int = 10) -> float:
     return float(ys[-last:].mean())
 
 
-def transfer_ratio(auc_transfer: float, auc_scratch: float) -> float:
-    """Taylor & Stone's transfer ratio (area transfer − area scratch) / area scratch.
+def time_to_threshold_ratio(cost_scratch: float, cost_transfer: float) -> float:
+    """How many times less cost transfer needs to reach the threshold: scratch / transfer.
 
-    0 means no gain, 1 means twice the area. With a scratch area of 0 the ratio is
-    ``math.inf`` if the transfer area is positive and 0 if it is 0 too.
+    Costs come from :func:`time_to_threshold` and may be infinite (never reached):
+    scratch never and transfer did gives ``math.inf``; transfer never gives 0 when
+    scratch did; neither gives ``nan`` (no comparison).
 
-    >>> transfer_ratio(3.0, 2.0)
-    0.5
+    >>> time_to_threshold_ratio(400.0, 100.0), time_to_threshold_ratio(math.inf, 50.0)
+    (4.0, inf)
     """
-    for name, value in (("auc_transfer", auc_transfer), ("auc_scratch", auc_scratch)):
+    for name, value in (("cost_scratch", cost_scratch), ("cost_transfer", cost_transfer)):
+        if math.isnan(value) or value < 0:
+            raise MetricInputError(
+                f"time_to_threshold_ratio: {name} must be a cost >= 0, got {value!r}"
+            )
+    if math.isinf(cost_scratch) and math.isinf(cost_transfer):
+        return math.nan
+    if math.isinf(cost_transfer):
+        return 0.0
+    if cost_transfer == 0.0:
+        return math.inf if cost_scratch > 0 else 1.0
+    return float(cost_scratch / cost_transfer)
+
+
+def total_reward_ratio(total_transfer: float, total_scratch: float) -> float:
+    """Taylor & Stone's total-reward ratio: the area under the transfer learner's curve
+    over the area under the same learner's curve without transfer.
+
+    1 means no gain, 2 twice the performance accumulated. With a scratch total of 0
+    the ratio is ``math.inf`` if the transfer total is positive and ``nan`` if it is 0.
+
+    >>> total_reward_ratio(3.0, 2.0)
+    1.5
+    """
+    for name, value in (("total_transfer", total_transfer), ("total_scratch", total_scratch)):
         if not math.isfinite(value) or value < 0:
             raise MetricInputError(
-                f"transfer_ratio: {name} must be a finite area >= 0, got {value!r}"
+                f"total_reward_ratio: {name} must be a finite total >= 0, got {value!r}"
             )
-    if auc_scratch == 0.0:
-        return math.inf if auc_transfer > 0 else 0.0
-    return (auc_transfer - auc_scratch) / auc_scratch
+    if total_scratch == 0.0:
+        return math.inf if total_transfer > 0 else math.nan
+    return float(total_transfer / total_scratch)
 
 
 @dataclass(frozen=True)
@@ -283,8 +279,23 @@ class Estimate:
         return f"{self.mean:.{digits}f} ± {self.half_width:.{digits}f}"
 
 
+def t_half_width(sd: ArrayLike, n: ArrayLike, confidence: float = 0.95) -> np.ndarray:
+    """Half-widths ``t(n-1) · sd / sqrt(n)`` of Student-t intervals (``nan`` where n < 2).
+
+    ``sd`` is the sample standard deviation (ddof=1) of ``n`` values; both broadcast.
+
+    >>> round(float(t_half_width(1.0, 2)), 4)
+    8.9846
+    """
+    sd = np.asarray(sd, dtype=float)
+    n = np.asarray(n, dtype=float)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        q = stats.t.ppf(0.5 + confidence / 2.0, np.where(n >= 2, n - 1, np.nan))
+        return np.where(n >= 2, q * sd / np.sqrt(n), np.nan)
+
+
 def mean_ci(values: ArrayLike, confidence: float = 0.95) -> Estimate:
-    """Mean and t-distribution confidence interval, ``t(n-1) · s / sqrt(n)``.
+    """Mean and Student-t confidence interval, ``t(n-1) · s / sqrt(n)`` (scipy.stats).
 
     With one value the half-width is ``nan`` (one seed says nothing about the spread);
     with all values equal it is 0. If any value is infinite (e.g. a seed that never
@@ -306,86 +317,5 @@ def mean_ci(values: ArrayLike, confidence: float = 0.95) -> Estimate:
     mean = float(vs.mean())
     if n == 1:
         return Estimate(mean, math.nan, 1, confidence)
-    sd = float(vs.std(ddof=1))
-    q = student_t_quantile(0.5 + confidence / 2.0, n - 1)
-    return Estimate(mean, q * sd / math.sqrt(n), n, confidence)
-
-
-def student_t_quantile(p: float, df: int) -> float:
-    """The p-quantile of Student's t distribution with ``df`` degrees of freedom.
-
-    Solved by bisection on the exact distribution function (through the regularised
-    incomplete beta function) to about 1e-12.
-
-    >>> round(student_t_quantile(0.975, 1), 3)
-    12.706
-    """
-    if not 0.0 < p < 1.0:
-        raise MetricInputError(f"student_t_quantile: p must be in (0, 1), got {p!r}")
-    if df < 1:
-        raise MetricInputError(f"student_t_quantile: df must be >= 1, got {df!r}")
-    if p == 0.5:
-        return 0.0
-    if p < 0.5:
-        return -student_t_quantile(1.0 - p, df)
-    hi = 1.0
-    while _student_t_cdf(hi, df) < p:
-        hi *= 2.0
-    lo = 0.0
-    for _ in range(200):
-        mid = (lo + hi) / 2.0
-        if _student_t_cdf(mid, df) < p:
-            lo = mid
-        else:
-            hi = mid
-        if hi - lo <= 1e-13 * max(1.0, hi):
-            break
-    return (lo + hi) / 2.0
-
-
-def _student_t_cdf(t: float, df: int) -> float:
-    """P(T <= t) for t >= 0: 1 − I_{df/(df+t²)}(df/2, 1/2) / 2."""
-    x = df / (df + t * t)
-    return 1.0 - 0.5 * _regularized_beta(x, df / 2.0, 0.5)
-
-
-def _regularized_beta(x: float, a: float, b: float) -> float:
-    """I_x(a, b) by its continued fraction, using the symmetry where it converges slowly."""
-    if x <= 0.0:
-        return 0.0
-    if x >= 1.0:
-        return 1.0
-    log_front = (
-        math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x) + b * math.log1p(-x)
-    )
-    front = math.exp(log_front)
-    if x < (a + 1.0) / (a + b + 2.0):
-        return front * _beta_fraction(x, a, b) / a
-    return 1.0 - front * _beta_fraction(1.0 - x, b, a) / b
-
-
-def _beta_fraction(x: float, a: float, b: float) -> float:
-    """The incomplete beta continued fraction, evaluated by the modified Lentz method."""
-    tiny = 1e-300
-    c = 1.0
-    d = 1.0 - (a + b) * x / (a + 1.0)
-    d = 1.0 / (d if abs(d) > tiny else tiny)
-    result = d
-    for m in range(1, 500):
-        # Even step, then odd step, of the fraction's coefficients.
-        num = m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m))
-        d = 1.0 + num * d
-        d = 1.0 / (d if abs(d) > tiny else tiny)
-        c = 1.0 + num / c
-        c = c if abs(c) > tiny else tiny
-        result *= d * c
-        num = -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1))
-        d = 1.0 + num * d
-        d = 1.0 / (d if abs(d) > tiny else tiny)
-        c = 1.0 + num / c
-        c = c if abs(c) > tiny else tiny
-        delta = d * c
-        result *= delta
-        if abs(delta - 1.0) < 1e-15:
-            break
-    return result
+    half = float(t_half_width(float(vs.std(ddof=1)), n, confidence))
+    return Estimate(mean, half, n, confidence)

@@ -8,9 +8,7 @@ matplotlib is imported inside the drawing functions and used through its Agg can
 from __future__ import annotations
 
 import io
-import math
 import os
-import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -18,14 +16,19 @@ from typing import Any
 
 import numpy as np
 
-from wrra.bench.metrics import moving_average, student_t_quantile
-from wrra.bench.results import EpisodeRow, _atomic_write_bytes
+from wrra.bench.metrics import moving_average, t_half_width
+from wrra.bench.schema import EpisodeRow
 from wrra.errors import ConfigError
+from wrra.files import atomic_write_bytes
 
-__all__ = ["CurveBand", "curve_bands", "plot_curves", "plot_learning_curve"]
+__all__ = ["CurveBand", "choose_xscale", "curve_bands", "plot_curves", "plot_learning_curve"]
 
 _NUMERIC = ("success", "behaviors", "ticks", "path_length", "spl", "return", "wall_time")
-_X_AXES = {"behavior_steps": "behavior steps", "episode": "episode"}
+_X_AXES = {
+    "behavior_steps": "target behavior steps",
+    "total_steps": "total behavior steps (source share included)",
+    "episode": "episode",
+}
 _LABELS = {
     "success": "success rate",
     "spl": "SPL",
@@ -35,19 +38,21 @@ _LABELS = {
     "return": "return",
     "wall_time": "wall time per episode (s)",
 }
+#: Orders of magnitude between the shortest and the longest curve that switch to log x.
+LOG_X_SPREAD = 20.0
 
 
 @dataclass(frozen=True)
 class CurveBand:
-    """One method's mean curve over seeds on a common grid, with its confidence band.
+    """One method's mean curve over seeds, per episode index, with its confidence band.
 
     Attributes:
         method: the method's name.
-        x: the grid (cumulative behavior steps or episodes).
-        mean: mean over the seeds that have data at each grid point (``nan`` where none).
-        low: lower edge of the band (``nan`` where fewer than two seeds have data).
+        x: mean over seeds of the x value at each episode index.
+        mean: mean over seeds of the (smoothed) metric at each episode index.
+        low: lower edge of the band (``nan`` with fewer than two seeds).
         high: upper edge of the band.
-        n: how many seeds have data at each grid point.
+        n: seeds behind each point (the same at every point).
     """
 
     method: str
@@ -67,22 +72,27 @@ def curve_bands(
     x: str = "behavior_steps",
     metric: str = "success",
     window: int = 1,
-    points: int = 200,
     phase: str = "target",
     confidence: float = 0.95,
-    spacing: str = "linear",
+    offsets: Mapping[tuple[str, int], float] | None = None,
 ) -> list[CurveBand]:
-    """Mean learning curves with t-confidence bands over seeds, one per method.
+    """Mean learning curves with Student-t bands over seeds, one per method.
 
-    Each run (a seed on a house) is smoothed with a trailing moving average of
-    ``window`` episodes and interpolated linearly on the method's grid of ``points``
-    values spanning all its runs. A run has no value beyond its own first and last x
-    (nothing is extrapolated), so near the right end the mean is over the seeds that
-    got that far. A seed's value is the mean over its houses. ``spacing="log"`` spaces
-    the grid geometrically (for a log x axis; needs x > 0).
+    Runs are aligned by episode index, not by step: point ``i`` is every run's
+    episode ``i`` (a seed's value is the mean over its houses), and a method's curve
+    stops at its shortest run. Every point is therefore over the same runs, so runs
+    that end early or run long bias no point, and a fixed policy plots flat. Its x is
+    the mean over seeds of the cumulative cost at that episode. Each run is first
+    smoothed with a trailing moving average of ``window`` episodes.
+
+    Args:
+        x: ``"behavior_steps"`` (target steps), ``"total_steps"`` (target steps plus
+            ``offsets[(method, seed)]``, the seed's amortized source cost) or
+            ``"episode"``.
+        offsets: the source cost per (method, seed) added for ``"total_steps"``.
 
     Raises:
-        ConfigError: an unknown x axis or metric, or ``points`` < 2.
+        ConfigError: an unknown x axis or metric.
     """
     if x not in _X_AXES:
         raise ConfigError(f"curve_bands: x must be one of {', '.join(_X_AXES)}, got {x!r}")
@@ -90,49 +100,36 @@ def curve_bands(
         raise ConfigError(
             f"curve_bands: metric must be one of {', '.join(_NUMERIC)}, got {metric!r}"
         )
-    if points < 2:
-        raise ConfigError(f"curve_bands: points must be >= 2, got {points!r}")
-    if spacing not in ("linear", "log"):
-        raise ConfigError(f"curve_bands: spacing must be linear or log, got {spacing!r}")
+    offsets = dict(offsets or {})
     runs: dict[str, dict[tuple[int, str], list[EpisodeRow]]] = {}
     for row in rows:
         if row.phase == phase:
             runs.setdefault(row.method, {}).setdefault((row.seed, row.house), []).append(row)
     bands = []
     for method, method_runs in runs.items():
-        curves = {}
-        for key, run in method_runs.items():
+        length = min(len(run) for run in method_runs.values())
+        per_seed: dict[int, list[tuple[np.ndarray, np.ndarray]]] = {}
+        for (seed, _house), run in method_runs.items():
             run.sort(key=lambda r: r.episode)
-            xs = np.array([getattr(r, x) for r in run], dtype=float)
-            ys = moving_average([_value(r, metric) for r in run], window)
-            curves[key] = (xs, ys)
-        lo = min(xs[0] for xs, _ in curves.values())
-        hi = max(xs[-1] for xs, _ in curves.values())
-        if hi <= lo:
-            grid = np.array([lo])
-        elif spacing == "log":
-            if lo <= 0:
-                raise ConfigError(f"curve_bands: a log grid needs x > 0, but {method!r} has {lo}")
-            grid = np.geomspace(lo, hi, points)
-        else:
-            grid = np.linspace(lo, hi, points)
-        per_seed: dict[int, list[np.ndarray]] = {}
-        for (seed, _house), (xs, ys) in curves.items():
-            values = np.interp(grid, xs, ys)
-            values[(grid < xs[0]) | (grid > xs[-1])] = np.nan
-            per_seed.setdefault(seed, []).append(values)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)  # all-nan columns are expected
-            seeds = np.array([np.nanmean(v, axis=0) for _, v in sorted(per_seed.items())])
-            n = np.sum(~np.isnan(seeds), axis=0)
-            mean = np.nanmean(seeds, axis=0)
-            sd = np.nanstd(seeds, axis=0, ddof=1)
-        half = np.full(grid.shape, np.nan)
-        for count in np.unique(n[n >= 2]):
-            sel = n == count
-            q = student_t_quantile(0.5 + confidence / 2.0, int(count) - 1)
-            half[sel] = q * sd[sel] / math.sqrt(count)
-        bands.append(CurveBand(method, grid, mean, mean - half, mean + half, n))
+            if x == "episode":
+                xs = np.arange(1, length + 1, dtype=float)
+            else:
+                xs = np.array([r.behavior_steps for r in run[:length]], dtype=float)
+                if x == "total_steps":
+                    xs = xs + offsets.get((method, seed), 0.0)
+            ys = moving_average([_value(r, metric) for r in run], window)[:length]
+            per_seed.setdefault(seed, []).append((xs, ys))
+        seed_x = np.array(
+            [np.mean([c[0] for c in cs], axis=0) for _, cs in sorted(per_seed.items())]
+        )
+        seed_y = np.array(
+            [np.mean([c[1] for c in cs], axis=0) for _, cs in sorted(per_seed.items())]
+        )
+        n = np.full(length, seed_y.shape[0])
+        mean = seed_y.mean(axis=0)
+        sd = seed_y.std(axis=0, ddof=1) if seed_y.shape[0] > 1 else np.full(length, np.nan)
+        half = t_half_width(sd, n, confidence)
+        bands.append(CurveBand(method, seed_x.mean(axis=0), mean, mean - half, mean + half, n))
     return bands
 
 
@@ -142,9 +139,17 @@ def _save(fig: Any, path: str | os.PathLike[str]) -> Path:
     FigureCanvasAgg(fig)
     buf = io.BytesIO()
     fig.savefig(buf, format="png")
-    path = Path(path)
-    _atomic_write_bytes(path, buf.getvalue())
-    return path
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    return atomic_write_bytes(path, buf.getvalue())
+
+
+def choose_xscale(bands: Iterable[CurveBand]) -> str:
+    """``"log"`` when the curves' last x values differ by more than :data:`LOG_X_SPREAD`
+    times (budgets of different orders of magnitude), else ``"linear"``."""
+    ends = [float(b.x[-1]) for b in bands if b.x.size and b.x[-1] > 0]
+    if ends and max(ends) / min(ends) > LOG_X_SPREAD:
+        return "log"
+    return "linear"
 
 
 def plot_curves(
@@ -153,19 +158,24 @@ def plot_curves(
     x: str = "behavior_steps",
     metrics: Sequence[str] = ("success", "spl"),
     window: int = 1,
-    points: int = 200,
     phase: str = "target",
+    families: Mapping[str, Sequence[str]] | None = None,
+    references: Sequence[str] = ("oracle", "paper-policy"),
+    offsets: Mapping[tuple[str, int], float] | None = None,
     title: str | None = None,
-    xscale: str = "linear",
+    xscale: str = "auto",
 ) -> Path:
-    """Plot each metric against x, one line per method with a 95% band, to a PNG.
+    """Small multiples: one column per method family, one row per metric, to a PNG.
 
-    One subplot per metric. See :func:`curve_bands` for how seeds and houses are
-    combined. ``xscale="log"`` helps when methods differ in sample cost by orders of
-    magnitude. The PNG is written atomically.
+    Each panel draws its family's methods with their 95% bands, and the
+    ``references`` (the oracle and the paper's policy) as dashed lines, so every
+    family is read against the same yardsticks. Methods in no family get a panel
+    of their own (``"other"``). See :func:`curve_bands` for how runs are combined.
+    ``xscale="auto"`` picks log x when budgets differ by orders of magnitude
+    (:func:`choose_xscale`). The PNG is written atomically.
 
     Raises:
-        ConfigError: no rows of ``phase``, or an unknown x axis or metric.
+        ConfigError: no rows of ``phase``, an unknown x axis, metric or scale.
     """
     from matplotlib.figure import Figure
 
@@ -175,28 +185,74 @@ def plot_curves(
     metrics = tuple(metrics)
     if not metrics:
         raise ConfigError("plot_curves: metrics is empty")
-    if xscale not in ("linear", "log"):
-        raise ConfigError(f"plot_curves: xscale must be linear or log, got {xscale!r}")
-    all_bands = [curve_bands(rows, x, m, window, points, phase, spacing=xscale) for m in metrics]
-    fig = Figure(figsize=(6.0 * len(metrics), 4.2), layout="constrained")
-    axes = fig.subplots(1, len(metrics), squeeze=False)[0]
-    for ax, metric, bands in zip(axes, metrics, all_bands, strict=True):
-        for i, band in enumerate(bands):
-            color = f"C{i % 10}"
-            ax.plot(band.x, band.mean, color=color, label=band.method, linewidth=1.6)
-            ax.fill_between(band.x, band.low, band.high, color=color, alpha=0.2, linewidth=0)
-        ax.set_xscale(xscale)
-        ax.set_xlabel(_X_AXES[x])
-        ax.set_ylabel(_LABELS[metric])
-        if metric in ("success", "spl"):
-            ax.set_ylim(-0.02, 1.02)
-        ax.grid(True, alpha=0.3)
-        smooth = f", moving average of {window}" if window > 1 else ""
-        ax.set_title(f"{_LABELS[metric]} ({phase}{smooth})", fontsize=10)
-    axes[0].legend(fontsize=8, loc="best")
-    if title:
-        fig.suptitle(title)
+    if xscale not in ("auto", "linear", "log"):
+        raise ConfigError(f"plot_curves: xscale must be auto, linear or log, got {xscale!r}")
+    all_bands = {m: curve_bands(rows, x, m, window, phase, offsets=offsets) for m in metrics}
+    present = [b.method for b in all_bands[metrics[0]]]
+    panels = _panels(present, families, references)
+    if xscale == "auto":
+        xscale = choose_xscale(all_bands[metrics[0]])
+    fig = Figure(figsize=(3.6 * len(panels), 3.0 * len(metrics) + 0.6), layout="constrained")
+    grid = fig.subplots(len(metrics), len(panels), squeeze=False, sharey="row", sharex=True)
+    colors = {m: f"C{i % 10}" for i, m in enumerate(present)}
+    for r, metric in enumerate(metrics):
+        by_method = {b.method: b for b in all_bands[metric]}
+        for c, (family, methods) in enumerate(panels):
+            ax = grid[r][c]
+            for ref in references:
+                if ref in by_method and ref not in methods:
+                    band = by_method[ref]
+                    ax.plot(
+                        band.x,
+                        band.mean,
+                        "--",
+                        color="0.35" if ref == references[0] else "0.6",
+                        linewidth=1.0,
+                        label=ref,
+                    )
+            for method in methods:
+                band = by_method[method]
+                ax.plot(band.x, band.mean, color=colors[method], label=method, linewidth=1.6)
+                ax.fill_between(
+                    band.x, band.low, band.high, color=colors[method], alpha=0.2, linewidth=0
+                )
+            ax.set_xscale(xscale)
+            if metric in ("success", "spl"):
+                ax.set_ylim(-0.02, 1.02)
+            ax.grid(True, alpha=0.3)
+            if r == 0:
+                ax.set_title(family, fontsize=10)
+                ax.legend(fontsize=7, loc="lower right")
+            if c == 0:
+                ax.set_ylabel(_LABELS[metric])
+            if r == len(metrics) - 1:
+                ax.set_xlabel(_X_AXES[x], fontsize=8)
+    smooth = f"; moving average of {window} episodes" if window > 1 else ""
+    seeds = sorted({r.seed for r in rows if r.phase == phase})
+    fig.suptitle(
+        (title + "\n" if title else "")
+        + f"{phase} phase, mean over {len(seeds)} seeds with 95% Student-t bands{smooth}",
+        fontsize=9,
+    )
     return _save(fig, path)
+
+
+def _panels(
+    present: Sequence[str],
+    families: Mapping[str, Sequence[str]] | None,
+    references: Sequence[str],
+) -> list[tuple[str, tuple[str, ...]]]:
+    panels = []
+    placed = set()
+    for family, methods in (families or {}).items():
+        chosen = tuple(m for m in methods if m in present)
+        if chosen:
+            panels.append((family, chosen))
+            placed.update(chosen)
+    rest = tuple(m for m in present if m not in placed and m not in references)
+    if rest or not panels:
+        panels.append(("other", rest or tuple(present)))
+    return panels
 
 
 def _field(record: Any, name: str, index: int) -> float:
@@ -217,7 +273,7 @@ def plot_learning_curve(
 
     Args:
         records: one per episode, in order; objects or mappings with ``success`` and
-            ``behaviors`` (e.g. :class:`~wrra.bench.results.EpisodeRow`).
+            ``behaviors`` (e.g. :class:`~wrra.bench.schema.EpisodeRow`).
         path: the PNG to write (atomically).
         window: the moving-average window in episodes.
         title: an optional figure title.

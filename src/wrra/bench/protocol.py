@@ -1,33 +1,52 @@
 """The transfer benchmark protocol (DESIGN.md section 6).
 
-Source houses come from the ``train`` family, unseen target houses from ``eval``.
-Every method runs on the same target houses and seeds; a run is one (method, seed,
-house) and its learning curve is counted in behavior steps (env steps) and physics
-ticks, so tabular and deep agents compare sample for sample. Two-level SARSA with
-transfer first learns on source houses (its source cost is reported), saves its
-stochastic abstract policy, and starts every target run from it with an empty
-ground table.
+Source houses come from the ``train`` family; targets are unseen houses of one or
+more other families, or a user's own layout files. Every method runs on the same
+targets and seeds; a run is one (method, seed, target) and its learning curve is
+counted in behavior steps (env steps) and physics ticks, so tabular and deep agents
+compare sample for sample.
 
-Runs are independent tasks (:class:`RunTask`) run in parallel by
-:func:`wrra.bench.runner.run_tasks` (joblib, or Ray with ``backend="ray"``).
+Transfer is fair: two-level SARSA with transfer learns ``source_episodes`` episodes
+on the source houses; every SB3 ``*-transfer`` agent then pre-trains on the same
+source houses for the same number of behavior steps (times
+``sb3_source_multiplier``), and each transfer method is fine-tuned on every target
+with its own learner. Source costs are reported and amortized over the targets.
+
+Runs are independent tasks (:class:`RunTask`) in three rounds, since later tasks need
+earlier outputs (:func:`make_rounds`): the two-level source runs and every run that
+needs no source; then the SB3 source runs (their budget is the two-level source's)
+and two-level transfer's target runs; then the SB3 transfer agents' target runs.
 """
 
 from __future__ import annotations
 
 import time
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from wrra.bench.metrics import spl
-from wrra.bench.results import EpisodeRow
+from wrra.baselines.agents import OracleAgent, PolicyAgent, oracle_path_length, run_episodes
+from wrra.baselines.sb3_agents import fine_tune_sb3, train_sb3
+from wrra.bench.schema import EpisodeRow, rows_from_records
+from wrra.envs.generator import FAMILIES, generate_layout
+from wrra.envs.house_env import HouseEnv
+from wrra.envs.presets import load_layout
 from wrra.errors import ConfigError
+from wrra.relational.config import SarsaConfig
+from wrra.relational.policy import PaperPolicy, RandomPolicy
+from wrra.relational.sarsa import TwoLevelSarsa
+from wrra.relational.wrappers import FlatFeatures
 
 __all__ = [
+    "BASELINE_OF",
     "METHODS",
+    "METHOD_FAMILIES",
+    "SB3_METHODS",
+    "SB3_TRANSFER_METHODS",
     "RunTask",
     "TransferProtocol",
-    "make_tasks",
+    "make_rounds",
     "run_task",
 ]
 
@@ -40,36 +59,69 @@ METHODS: tuple[str, ...] = (
     "two-level-scratch",
     "two-level-transfer",
     "dqn",
+    "dqn-transfer",
     "ppo",
+    "ppo-transfer",
     "maskable-ppo",
+    "maskable-ppo-transfer",
 )
+#: SB3 methods and their algorithm names.
 SB3_METHODS = {"dqn": "dqn", "ppo": "ppo", "maskable-ppo": "maskable_ppo"}
+SB3_TRANSFER_METHODS = {f"{m}-transfer": algo for m, algo in SB3_METHODS.items()}
 TRANSFER_METHOD = "two-level-transfer"
+#: Each transfer method's learner without transfer: its jumpstart and ratios' baseline.
+BASELINE_OF: dict[str, str] = {
+    TRANSFER_METHOD: "two-level-scratch",
+    **{f"{m}-transfer": m for m in SB3_METHODS},
+}
+#: The plots' panels: methods that learn alike, read against the oracle and the paper.
+METHOD_FAMILIES: dict[str, tuple[str, ...]] = {
+    "fixed policies": ("random", "paper-policy", "oracle"),
+    "SARSA": ("ground-sarsa", "two-level-scratch", "two-level-transfer"),
+    "DQN": ("dqn", "dqn-transfer"),
+    "PPO": ("ppo", "ppo-transfer"),
+    "MaskablePPO": ("maskable-ppo", "maskable-ppo-transfer"),
+}
 SOURCE_HOUSE = "source-family"
+_COUNTS = (
+    "source_houses",
+    "source_episodes",
+    "target_houses",
+    "target_episodes",
+    "sb3_steps",
+    "seeds",
+    "max_behaviors",
+    "window",
+)
 
 
 @dataclass(frozen=True, slots=True)
 class TransferProtocol:
-    """Settings of one transfer benchmark; every field is a count or a name.
+    """Settings of one transfer benchmark; every field is a count, a ratio or a name.
 
     The defaults are the full benchmark; :meth:`quick` is the small one that the
-    README's first command runs in a few minutes on two cores.
+    README's first command runs in a few minutes on two cores. The command line
+    reads its defaults from here.
     """
 
     source_family: str = "train"
     """Layout family of the source houses."""
-    target_family: str = "eval"
-    """Layout family of the unseen target houses."""
+    target_families: tuple[str, ...] = ("eval",)
+    """Layout families of the unseen target houses (the first ``target_houses`` of each)."""
+    target_layouts: tuple[str, ...] = ()
+    """Preset names or layout JSON files used as the targets instead of the families."""
     source_houses: int = 40
     """Source episodes draw their house among the first ``source_houses`` of the family."""
     source_episodes: int = 300
     """Episodes of two-level SARSA on source houses (per seed) before transfer."""
     target_houses: int = 20
-    """Target houses: the first ``target_houses`` of the target family."""
+    """Target houses per target family."""
     target_episodes: int = 30
     """Episodes of every tabular or fixed method per (seed, target house)."""
     sb3_steps: int = 2000
     """Behavior steps each SB3 agent learns for per (seed, target house)."""
+    sb3_source_multiplier: float = 1.0
+    """SB3 pre-training budget as a multiple of two-level SARSA's source steps."""
     seeds: int = 3
     """Seeds 0 .. seeds-1; every interval is over seeds."""
     max_behaviors: int = 60
@@ -82,8 +134,6 @@ class TransferProtocol:
     """Methods to run (a subset of :data:`METHODS`)."""
     sarsa: tuple[tuple[str, Any], ...] = ()
     """Overrides of :class:`~wrra.relational.config.SarsaConfig` fields (pairs)."""
-    target_layout: str | None = None
-    """A preset name or JSON path used as the only target house instead of the family."""
 
     def __post_init__(self) -> None:
         unknown = [m for m in self.methods if m not in METHODS]
@@ -91,48 +141,73 @@ class TransferProtocol:
             raise ConfigError(
                 f"TransferProtocol.methods: unknown {unknown}; expected some of {METHODS}"
             )
-        for name in (
-            "source_houses",
-            "source_episodes",
-            "target_houses",
-            "target_episodes",
-            "sb3_steps",
-            "seeds",
-            "max_behaviors",
-            "window",
-        ):
+        for name in _COUNTS:
             value = getattr(self, name)
-            if not isinstance(value, int) or value < 1:
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
                 raise ConfigError(f"TransferProtocol.{name}: expected an int >= 1, got {value!r}")
-        if self.target_layout is not None and self.target_houses != 1:
-            raise ConfigError("TransferProtocol.target_layout: needs target_houses=1")
+        for name in (self.source_family, *self.target_families):
+            if name not in FAMILIES:
+                raise ConfigError(
+                    f"TransferProtocol: unknown layout family {name!r}; expected one of "
+                    f"{', '.join(FAMILIES)}"
+                )
+        if not self.target_families and not self.target_layouts:
+            raise ConfigError("TransferProtocol: no targets (target_families and target_layouts)")
+        if not self.target_layouts and self.source_family in self.target_families:
+            raise ConfigError(
+                f"TransferProtocol.target_families: {self.source_family!r} is the source "
+                "family; targets must be unseen houses"
+            )
         if not 0.0 < self.threshold <= 1.0:
             raise ConfigError(f"TransferProtocol.threshold: expected (0, 1], got {self.threshold}")
+        if not self.sb3_source_multiplier > 0:
+            raise ConfigError(
+                "TransferProtocol.sb3_source_multiplier: expected a number > 0, got "
+                f"{self.sb3_source_multiplier!r}"
+            )
 
     @classmethod
     def quick(cls, **overrides: Any) -> TransferProtocol:
         """A small benchmark: fewer houses, episodes, steps and seeds."""
-        settings = dict(
-            source_houses=10,
-            source_episodes=80,
-            target_houses=3,
-            target_episodes=12,
-            sb3_steps=400,
-            seeds=2,
-        )
+        settings: dict[str, Any] = dict(QUICK)
         settings.update(overrides)
         return cls(**settings)
 
+    def targets(self) -> tuple[str | tuple[str, int], ...]:
+        """The target houses in order: layout specs, or (family, index) pairs."""
+        if self.target_layouts:
+            return tuple(self.target_layouts)
+        return tuple((f, i) for f in self.target_families for i in range(self.target_houses))
+
     def to_dict(self) -> dict[str, Any]:
         d = asdict(self)
-        d["methods"] = list(self.methods)
+        for name in ("methods", "target_families", "target_layouts"):
+            d[name] = list(getattr(self, name))
         d["sarsa"] = dict(self.sarsa)
         return d
+
+    @property
+    def needs_source(self) -> bool:
+        return any(m in BASELINE_OF for m in self.methods)
+
+
+#: The settings :meth:`TransferProtocol.quick` changes.
+QUICK: Mapping[str, Any] = {
+    "source_houses": 10,
+    "source_episodes": 80,
+    "target_houses": 3,
+    "target_episodes": 12,
+    "sb3_steps": 400,
+    "seeds": 3,
+}
 
 
 @dataclass(frozen=True, slots=True)
 class RunTask:
-    """One independent run: a method, a seed and a house (``-1``: the source phase)."""
+    """One independent run: a method, a seed and a target (``house=-1``: source phase).
+
+    ``budget`` is the behavior-step budget of an SB3 source run (0 otherwise).
+    """
 
     method: str
     seed: int
@@ -140,40 +215,83 @@ class RunTask:
     protocol: TransferProtocol
     policy_dir: str
     phase: str = field(default="target")
+    budget: int = 0
 
     def __str__(self) -> str:
         where = "source houses" if self.house < 0 else f"target house {self.house}"
         return f"{self.method} seed {self.seed} on {where}"
 
+    @property
+    def key(self) -> str:
+        """A name unique within a benchmark, used for its result file."""
+        return f"{self.phase}-{self.method}-seed{self.seed}-house{self.house}"
 
-def make_tasks(protocol: TransferProtocol, policy_dir: str | Path) -> tuple[list, list]:
-    """The tasks in two rounds: source runs and the target runs that need no
-    transferred policy; then the transfer method's target runs."""
-    first: list[RunTask] = []
-    second: list[RunTask] = []
+
+def make_rounds(
+    protocol: TransferProtocol,
+    policy_dir: str | Path,
+    round_index: int,
+    source_steps: Mapping[int, int] | None = None,
+) -> list[RunTask]:
+    """The tasks of round 0, 1 or 2 (see the module docstring).
+
+    Round 1 needs ``source_steps``: the behavior steps of each seed's two-level
+    source run, the budget the SB3 source runs get (times the multiplier).
+    """
     policy_dir = str(policy_dir)
-    for seed in range(protocol.seeds):
+    seeds = range(protocol.seeds)
+    n_targets = len(protocol.targets())
+
+    def targets(method: str) -> list[RunTask]:
+        return [
+            RunTask(method, seed, house, protocol, policy_dir)
+            for seed in seeds
+            for house in range(n_targets)
+        ]
+
+    if round_index == 0:
+        tasks = []
+        if protocol.needs_source:
+            tasks += [
+                RunTask(TRANSFER_METHOD, s, -1, protocol, policy_dir, "source") for s in seeds
+            ]
+        for method in protocol.methods:
+            if method not in BASELINE_OF:
+                tasks += targets(method)
+        return tasks
+    if round_index == 1:
+        tasks = []
+        steps = dict(source_steps or {})
+        for method in protocol.methods:
+            if method in SB3_TRANSFER_METHODS:
+                for s in seeds:
+                    if s in steps:
+                        budget = max(1, round(protocol.sb3_source_multiplier * steps[s]))
+                        tasks.append(RunTask(method, s, -1, protocol, policy_dir, "source", budget))
         if TRANSFER_METHOD in protocol.methods:
-            first.append(RunTask(TRANSFER_METHOD, seed, -1, protocol, policy_dir, "source"))
-    for method in protocol.methods:
-        for seed in range(protocol.seeds):
-            for house in range(protocol.target_houses):
-                task = RunTask(method, seed, house, protocol, policy_dir)
-                (second if method == TRANSFER_METHOD else first).append(task)
-    return first, second
+            tasks += targets(TRANSFER_METHOD)
+        return tasks
+    if round_index == 2:
+        return [t for m in protocol.methods if m in SB3_TRANSFER_METHODS for t in targets(m)]
+    raise ValueError(f"make_rounds: round_index must be 0, 1 or 2, got {round_index!r}")
 
 
 # ---------------------------------------------------------------- running one task
-def _sarsa_config(protocol: TransferProtocol, seed: int, **extra: Any):
-    from wrra.relational.config import SarsaConfig
-
+def _sarsa_config(protocol: TransferProtocol, seed: int, **extra: Any) -> SarsaConfig:
     values = {**dict(protocol.sarsa), **extra, "seed": seed}
     return replace(SarsaConfig(), **values)
 
 
-def _policy_paths(task: RunTask) -> tuple[Path, Path]:
-    folder = Path(task.policy_dir) / f"seed-{task.seed}"
-    return folder / "policy.json", folder / "q_abstract.json"
+def _seed_dir(task: RunTask) -> Path:
+    return Path(task.policy_dir) / f"seed-{task.seed}"
+
+
+def source_outputs(task: RunTask) -> tuple[Path, ...]:
+    """The files a source run leaves for the target runs of its seed."""
+    folder = _seed_dir(task)
+    if task.method == TRANSFER_METHOD:
+        return folder / "policy.json", folder / "q_abstract.json"
+    return (folder / f"{SB3_TRANSFER_METHODS[task.method]}.zip",)
 
 
 def _reset_seeds(task: RunTask, n: int) -> list[int]:
@@ -182,78 +300,68 @@ def _reset_seeds(task: RunTask, n: int) -> list[int]:
     return [base + i for i in range(n)]
 
 
-def _target_env(task: RunTask):
-    from wrra.envs.generator import generate_layout
-    from wrra.envs.house_env import HouseEnv
-    from wrra.envs.presets import load_layout
-
-    if task.protocol.target_layout is not None:
-        layout = load_layout(task.protocol.target_layout)
+def _target_env(task: RunTask) -> tuple[HouseEnv, Any]:
+    target = task.protocol.targets()[task.house]
+    if isinstance(target, tuple):
+        layout = generate_layout(target[1], family=target[0])
     else:
-        layout = generate_layout(task.house, family=task.protocol.target_family)
+        layout = load_layout(target)
     return HouseEnv(layout=layout, max_behaviors=task.protocol.max_behaviors), layout
 
 
-def _rows_from_records(task: RunTask, house: str, records, oracle_length: float, t0: float):
-    rows = []
-    steps = 0
-    per_episode = (time.perf_counter() - t0) / max(1, len(records))
-    for i, r in enumerate(records):
-        steps += r.behaviors
-        rows.append(
-            EpisodeRow(
-                method=task.method,
-                seed=task.seed,
-                house=house,
-                episode=i,
-                success=bool(r.success),
-                behaviors=int(r.behaviors),
-                ticks=int(r.ticks),
-                path_length=float(r.path_length),
-                oracle_length=float(oracle_length),
-                spl=spl(bool(r.success), float(r.path_length), float(oracle_length)),
-                return_=float(r.episode_return),
-                behavior_steps=steps,
-                phase=task.phase,
-                wall_time=per_episode,
-            )
-        )
-    return rows
+def _source_env(p: TransferProtocol) -> HouseEnv:
+    return HouseEnv(family=p.source_family, houses=p.source_houses, max_behaviors=p.max_behaviors)
 
 
 def _source_rows(task: RunTask) -> list[EpisodeRow]:
-    from wrra.envs.house_env import HouseEnv
-    from wrra.relational.sarsa import TwoLevelSarsa
-
     p = task.protocol
-    env = HouseEnv(family=p.source_family, houses=p.source_houses, max_behaviors=p.max_behaviors)
-    agent = TwoLevelSarsa(_sarsa_config(p, task.seed))
+    outputs = source_outputs(task)
+    outputs[0].parent.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    records = agent.learn(
-        env, p.source_episodes, progress=False, reset_seeds=_reset_seeds(task, p.source_episodes)
-    )
-    policy_path, q_path = _policy_paths(task)
-    policy_path.parent.mkdir(parents=True, exist_ok=True)
-    agent.save(policy_path, q_path)
+    if task.method == TRANSFER_METHOD:
+        agent = TwoLevelSarsa(_sarsa_config(p, task.seed))
+        records = agent.learn(
+            _source_env(p),
+            p.source_episodes,
+            progress=False,
+            reset_seeds=_reset_seeds(task, p.source_episodes),
+        )
+        agent.save(*outputs)
+    else:
+        env = FlatFeatures(_source_env(p))
+        # The unfinished last episode is kept: the source cost is the whole budget.
+        model, records = train_sb3(
+            SB3_TRANSFER_METHODS[task.method], env, task.budget, task.seed, with_unfinished=True
+        )
+        model.save(outputs[0])
     # Source houses differ per episode; SPL there is not reported (oracle length 0).
-    return _rows_from_records(task, SOURCE_HOUSE, records, 0.0, t0)
+    return rows_from_records(
+        records,
+        method=task.method,
+        seed=task.seed,
+        house=SOURCE_HOUSE,
+        phase="source",
+        oracle_length=0.0,
+        seconds=time.perf_counter() - t0,
+    )
 
 
 def _target_rows(task: RunTask) -> list[EpisodeRow]:
-    from wrra.baselines.agents import oracle_path_length
-
     p = task.protocol
     env, layout = _target_env(task)
     oracle_length = oracle_path_length(layout, p.max_behaviors)
     seeds = _reset_seeds(task, p.target_episodes)
     t0 = time.perf_counter()
     method = task.method
+    records: Sequence[Any]
     if method in SB3_METHODS:
-        return _sb3_rows(task, env, layout.name, oracle_length, t0)
-    if method in ("random", "paper-policy", "oracle"):
-        from wrra.baselines.agents import OracleAgent, PolicyAgent, run_episodes
-        from wrra.relational.policy import PaperPolicy, RandomPolicy
-
+        _, records = train_sb3(SB3_METHODS[method], FlatFeatures(env), p.sb3_steps, task.seed)
+    elif method in SB3_TRANSFER_METHODS:
+        (model_path,) = source_outputs(replace(task, phase="source"))
+        _, records = fine_tune_sb3(
+            SB3_TRANSFER_METHODS[method], model_path, FlatFeatures(env), p.sb3_steps, task.seed
+        )
+    elif method in ("random", "paper-policy", "oracle"):
         if method == "oracle":
             agent: Any = OracleAgent()
         else:
@@ -261,45 +369,22 @@ def _target_rows(task: RunTask) -> list[EpisodeRow]:
             agent = PolicyAgent(policy, seed=task.seed)
         records = run_episodes(env, agent, p.target_episodes, reset_seeds=seeds)
     else:
-        from wrra.relational.sarsa import TwoLevelSarsa
-
         if method == TRANSFER_METHOD:
-            policy_path, q_path = _policy_paths(task)
-            learner = TwoLevelSarsa.from_transfer(_sarsa_config(p, task.seed), policy_path, q_path)
+            paths = source_outputs(replace(task, phase="source"))
+            learner = TwoLevelSarsa.from_transfer(_sarsa_config(p, task.seed), *paths)
         else:
             use_abstract = method == "two-level-scratch"
             learner = TwoLevelSarsa(_sarsa_config(p, task.seed, use_abstract=use_abstract))
         records = learner.learn(env, p.target_episodes, progress=False, reset_seeds=seeds)
-    return _rows_from_records(task, layout.name, records, oracle_length, t0)
-
-
-def _sb3_rows(task: RunTask, env, house: str, oracle_length: float, t0: float):
-    from wrra.baselines.sb3_agents import train_sb3
-    from wrra.relational.wrappers import FlatFeatures
-
-    _, episodes = train_sb3(
-        SB3_METHODS[task.method], FlatFeatures(env), task.protocol.sb3_steps, seed=task.seed
+    return rows_from_records(
+        records,
+        method=method,
+        seed=task.seed,
+        house=layout.name,
+        phase="target",
+        oracle_length=oracle_length,
+        seconds=time.perf_counter() - t0,
     )
-    per_episode = (time.perf_counter() - t0) / max(1, len(episodes))
-    return [
-        EpisodeRow(
-            method=task.method,
-            seed=task.seed,
-            house=house,
-            episode=e.episode,
-            success=e.success,
-            behaviors=e.behaviors,
-            ticks=e.ticks,
-            path_length=e.path_length,
-            oracle_length=float(oracle_length),
-            spl=spl(e.success, e.path_length, float(oracle_length)),
-            return_=e.return_,
-            behavior_steps=e.behavior_steps,
-            phase="target",
-            wall_time=per_episode,
-        )
-        for e in episodes
-    ]
 
 
 def run_task(task: RunTask) -> list[EpisodeRow]:

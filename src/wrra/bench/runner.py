@@ -1,10 +1,16 @@
-"""Independent benchmark runs in parallel: in process, on local cores (joblib), or on Ray.
+"""Independent benchmark runs in parallel: in process, on local worker processes, or on Ray.
 
 A task is a picklable value (typically a frozen dataclass naming a method, a seed and
-houses) and ``fn(task)`` returns the task's :class:`~wrra.bench.results.EpisodeRow`
+houses) and ``fn(task)`` returns the task's :class:`~wrra.bench.schema.EpisodeRow`
 list. ``fn`` must be a module-level function so that worker processes can import it.
 A task that raises is caught and reported in its :class:`TaskResult`; the other tasks
 still run, and results come back in task order whatever order they finished in.
+
+Faults cost one run only. Each local worker is a process of its own that runs one task
+at a time, so a worker that dies (killed, out of memory) loses only its in-flight
+task; that task is retried on a fresh worker up to ``retries`` times, and the other
+workers go on. On Ray the same bound is the tasks' ``max_retries``. ``on_result`` is
+called as each task finishes, so callers can save results as they come.
 
 >>> results = run_tasks(lambda task: [], [1, 2], backend="serial", progress=False)
 >>> [(r.task, r.ok, r.rows) for r in results]
@@ -13,8 +19,10 @@ still run, and results come back in task order whatever order they finished in.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import pickle
+import subprocess
 import sys
 import time
 import traceback
@@ -22,7 +30,7 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from wrra.bench.results import EpisodeRow
+from wrra.bench.schema import EpisodeRow
 from wrra.errors import ConfigError, WrraError
 
 __all__ = [
@@ -34,7 +42,10 @@ __all__ = [
     "run_tasks",
 ]
 
-BACKENDS: tuple[str, ...] = ("serial", "loky", "ray")
+BACKENDS: tuple[str, ...] = ("serial", "processes", "loky", "ray")
+"""``"loky"`` is the former name of ``"processes"`` and means the same."""
+#: How often a task whose worker died is run again on a fresh worker.
+DEFAULT_RETRIES = 2
 
 TaskFn = Callable[[Any], Iterable[EpisodeRow]]
 
@@ -53,6 +64,7 @@ class TaskResult:
         error: ``"ExceptionType: message"`` if the task failed, else None.
         traceback: the formatted traceback of a failure, else None.
         wall_time: seconds the task ran, measured where it ran.
+        attempts: how many times it was started (> 1 after a lost worker).
     """
 
     task: Any
@@ -60,6 +72,7 @@ class TaskResult:
     error: str | None = None
     traceback: str | None = None
     wall_time: float = 0.0
+    attempts: int = 1
 
     @property
     def ok(self) -> bool:
@@ -107,10 +120,12 @@ def run_tasks(
     fn: TaskFn,
     tasks: Sequence[Any],
     jobs: int = 1,
-    backend: str = "loky",
+    backend: str = "processes",
     progress: bool = True,
     address: str | None = None,
     description: str = "runs",
+    retries: int = DEFAULT_RETRIES,
+    on_result: Callable[[TaskResult], None] | None = None,
 ) -> list[TaskResult]:
     """Run ``fn`` on every task and return one :class:`TaskResult` per task, in order.
 
@@ -118,17 +133,21 @@ def run_tasks(
         fn: a module-level function ``fn(task) -> list[EpisodeRow]``.
         tasks: picklable task specifications.
         jobs: parallel workers (local cores); -1 for all cores.
-        backend: ``"loky"`` (joblib processes, the default), ``"ray"`` (Ray remote
-            functions) or ``"serial"`` (in this process, easiest to debug).
+        backend: ``"processes"`` (local worker processes, the default; ``"loky"`` is
+            an alias), ``"ray"`` (Ray remote functions) or ``"serial"`` (in this
+            process, easiest to debug).
         progress: show a progress bar of tasks done and the time left.
         address: Ray only: the cluster to connect to; else ``$RAY_ADDRESS``; else a
             local Ray with ``jobs`` CPUs, started here and shut down afterwards. If Ray
             is already initialised it is used as it is.
         description: the progress bar's label.
+        retries: how often a task whose worker died is run again on a fresh one (a
+            task that raises is not retried: it would raise again).
+        on_result: called with each task's result as soon as it is known.
 
     Raises:
-        ConfigError: an unknown backend, a bad ``jobs``, or an ``fn`` or task that
-            cannot be pickled to reach the workers (before any task runs).
+        ConfigError: an unknown backend, a bad ``jobs`` or ``retries``, or an ``fn``
+            or task that cannot be pickled to reach the workers (before any task runs).
         MissingExtraError: ``backend="ray"`` without Ray installed.
     """
     if backend not in BACKENDS:
@@ -137,6 +156,8 @@ def run_tasks(
         )
     if isinstance(jobs, bool) or not isinstance(jobs, int) or (jobs < 1 and jobs != -1):
         raise ConfigError(f"run_tasks: jobs must be a positive integer or -1, got {jobs!r}")
+    if isinstance(retries, bool) or not isinstance(retries, int) or retries < 0:
+        raise ConfigError(f"run_tasks: retries must be an integer >= 0, got {retries!r}")
     if not callable(fn):
         raise ConfigError(f"run_tasks: fn must be callable, got {fn!r}")
     tasks = list(tasks)
@@ -147,28 +168,29 @@ def run_tasks(
     if backend != "serial":
         _check_picklable(fn, tasks)
 
-    outcomes: list[_Outcome | None] = [None] * len(tasks)
+    results: list[TaskResult | None] = [None] * len(tasks)
     with _progress_bar(len(tasks), description, progress) as bar:
 
-        def record(outcome: _Outcome) -> None:
-            outcomes[outcome[0]] = outcome
+        def record(outcome: _Outcome, attempts: int = 1) -> None:
+            index, rows, error, tb, seconds = outcome
+            result = TaskResult(tasks[index], rows, error, tb, seconds, attempts)
+            results[index] = result
             bar.update(1)
-            failed = sum(1 for o in outcomes if o is not None and o[2] is not None)
+            failed = sum(1 for r in results if r is not None and not r.ok)
             if failed:
                 bar.set_postfix(failed=failed)
+            if on_result is not None:
+                on_result(result)
 
         if backend == "serial":
             for i, task in enumerate(tasks):
                 record(_execute(fn, i, task))
-        elif backend == "loky":
-            _run_loky(fn, tasks, jobs, record, outcomes)
+        elif backend in ("processes", "loky"):
+            _run_processes(fn, tasks, jobs, retries, record)
         else:
-            _run_ray(fn, tasks, jobs, address, record)
+            _run_ray(fn, tasks, jobs, address, retries, record)
 
-    return [
-        TaskResult(task, rows, error, tb, seconds)
-        for task, (_, rows, error, tb, seconds) in zip(tasks, outcomes, strict=True)  # type: ignore[misc]
-    ]
+    return results  # type: ignore[return-value]
 
 
 def _check_picklable(fn: TaskFn, tasks: Sequence[Any]) -> None:
@@ -210,27 +232,91 @@ def _progress_bar(total: int, description: str, enabled: bool) -> Any:
     return tqdm(total=total, desc=description, unit="run", file=sys.stderr, dynamic_ncols=True)
 
 
-def _run_loky(
+class _Worker:
+    """One worker process (:mod:`wrra.bench._worker`) and the two ends of its pipes;
+    ``index`` is the task it has in flight."""
+
+    def __init__(self) -> None:
+        from multiprocessing.connection import Connection
+
+        from_parent, to_child = os.pipe()  # (read end, write end)
+        from_child, to_parent = os.pipe()
+        # The workers import what this process imports, from the same paths.
+        env = {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in sys.path if p)}
+        self.process = subprocess.Popen(
+            [sys.executable, "-m", "wrra.bench._worker", str(from_parent), str(to_parent)],
+            pass_fds=(from_parent, to_parent),
+            env=env,
+        )
+        os.close(from_parent)
+        os.close(to_parent)
+        self.jobs = Connection(to_child, readable=False)
+        self.outcomes = Connection(from_child, writable=False)
+        self.index: int | None = None
+
+    def stop(self, kill: bool = False) -> None:
+        if not kill:
+            with contextlib.suppress(OSError):
+                self.jobs.send(None)
+        try:
+            self.process.wait(timeout=0 if kill else 5)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            self.process.wait()
+        self.jobs.close()
+        self.outcomes.close()
+
+
+def _run_processes(
     fn: TaskFn,
     tasks: Sequence[Any],
     jobs: int,
-    record: Callable[[_Outcome], None],
-    outcomes: Sequence[_Outcome | None],
+    retries: int,
+    record: Callable[..., None],
 ) -> None:
-    from joblib import Parallel, delayed
+    from multiprocessing.connection import wait
 
-    parallel = Parallel(n_jobs=jobs, backend="loky", return_as="generator_unordered")
+    queue = list(range(len(tasks)))
+    queue.reverse()  # pop() from the end takes tasks in order
+    attempts = [0] * len(tasks)
+    workers: list[_Worker] = []
     try:
-        for outcome in parallel(delayed(_execute)(fn, i, t) for i, t in enumerate(tasks)):
-            record(outcome)
-    except Exception as exc:
-        # A worker process died (e.g. out of memory): joblib stops the pool, so every
-        # task without an outcome yet is reported with that error.
-        error = f"the worker pool failed: {type(exc).__name__}: {exc}"
-        tb = traceback.format_exc()
-        for i in range(len(tasks)):
-            if outcomes[i] is None:
-                record((i, (), error, tb, 0.0))
+        while queue or any(w.index is not None for w in workers):
+            while queue and sum(w.index is not None for w in workers) < jobs:
+                idle = next((w for w in workers if w.index is None), None)
+                if idle is None:
+                    idle = _Worker()
+                    workers.append(idle)
+                index = queue.pop()
+                attempts[index] += 1
+                idle.index = index
+                idle.jobs.send((fn, index, tasks[index]))
+            busy = {w.outcomes: w for w in workers if w.index is not None}
+            for conn in wait(list(busy)):
+                worker = busy[conn]
+                index = worker.index
+                try:
+                    outcome = conn.recv()
+                except (EOFError, OSError):
+                    # The worker died with this task in flight: only this task is lost.
+                    outcome = None
+                if outcome is not None:
+                    worker.index = None
+                    record(outcome, attempts[index])
+                    continue
+                workers.remove(worker)
+                worker.stop(kill=True)
+                if attempts[index] <= retries:
+                    queue.append(index)
+                else:
+                    error = (
+                        f"WorkerLost: the worker running it died (exit code "
+                        f"{worker.process.returncode}) {attempts[index]} time(s)"
+                    )
+                    record((index, (), error, None, 0.0), attempts[index])
+    finally:
+        for worker in workers:
+            worker.stop(kill=worker.index is not None)
 
 
 def _import_ray() -> Any:
@@ -248,7 +334,8 @@ def _run_ray(
     tasks: Sequence[Any],
     jobs: int,
     address: str | None,
-    record: Callable[[_Outcome], None],
+    retries: int,
+    record: Callable[..., None],
 ) -> None:
     ray = _import_ray()
     started = False
@@ -267,7 +354,8 @@ def _run_ray(
             )
         started = True
     try:
-        remote = ray.remote(num_cpus=1)(_execute)
+        # max_retries: Ray reruns a task whose worker died, on another worker.
+        remote = ray.remote(num_cpus=1, max_retries=retries)(_execute)
         index_of = {remote.remote(fn, i, task): i for i, task in enumerate(tasks)}
         pending = list(index_of)
         while pending:

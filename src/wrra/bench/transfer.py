@@ -1,22 +1,49 @@
 """Run the whole transfer benchmark and write its result files.
 
-Writes ``results.csv`` and ``results.json`` (one row per method, seed, house and
-episode), ``summary.md`` (per-method table with 95% intervals over seeds, the goals'
-ratios and the cost split between agents and harness), ``curves.png`` and, when runs
-failed, ``failures.txt`` (each failed task with its seed and error; the other runs are
-still written).
+Writes into ``out_dir``:
+
+- ``runs/<run>.json``: each run's rows, written atomically as soon as the run ends,
+  so an interrupted benchmark keeps every finished run and ``resume=True`` reuses it;
+- ``results.csv`` and ``results.json``: all rows (one per method, seed, house and
+  episode);
+- ``summary.md``: the per-method table with 95% intervals over seeds, the goals'
+  ratios on target and on total steps, and the cost split between agents and harness;
+- ``curves.png`` (against target steps) and ``curves_total.png`` (against total
+  steps, each target run carrying its share of the source cost);
+- ``failures.txt`` when runs failed (each failed task with its error; the other runs
+  are still written).
 """
 
 from __future__ import annotations
 
+import json
 import math
 import time
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
-from wrra.bench.protocol import SB3_METHODS, TRANSFER_METHOD, TransferProtocol, make_tasks, run_task
-from wrra.bench.results import MethodSummary, summarize, write_results, write_summary_md
+from wrra.bench.files import json_text, read_results_json, write_results
+from wrra.bench.plots import plot_curves
+from wrra.bench.protocol import (
+    BASELINE_OF,
+    METHOD_FAMILIES,
+    METHODS,
+    SB3_METHODS,
+    SB3_TRANSFER_METHODS,
+    TRANSFER_METHOD,
+    RunTask,
+    TransferProtocol,
+    make_rounds,
+    run_task,
+    source_outputs,
+)
 from wrra.bench.runner import TaskResult, collect_rows, failures, run_tasks
+from wrra.bench.schema import EpisodeRow, ResultsFormatError
+from wrra.bench.summary import MethodSummary, summarize, write_summary_md
+from wrra.errors import ConfigError
+from wrra.files import atomic_write_text
 
 __all__ = ["TransferReport", "run_transfer_benchmark"]
 
@@ -33,102 +60,235 @@ class TransferReport:
     harness_seconds: float
     """Wall time of the result files, the summary and the plots."""
     elapsed_seconds: float
+    reused: int = 0
+    """Runs taken from an earlier, interrupted benchmark in the same folder."""
 
     def summary(self, method: str) -> MethodSummary | None:
         return next((s for s in self.summaries if s.method == method), None)
 
 
-def _goal_lines(report_summaries: list[MethodSummary], sb3_steps: int) -> list[str]:
-    by = {s.method: s for s in report_summaries}
+# --- per-run files and resuming ------------------------------------------------------
+
+
+def _plain(value: Any) -> Any:
+    return json.loads(json.dumps(value, default=str))
+
+
+def _run_path(out: Path, task: RunTask) -> Path:
+    return out / "runs" / f"{task.key}.json"
+
+
+def _save_run(out: Path, result: TaskResult) -> None:
+    if not result.ok:
+        return
+    task = result.task
+    settings = {
+        "run": task.key,
+        "budget": task.budget,
+        "wall_time": result.wall_time,
+        "protocol": task.protocol.to_dict(),
+    }
+    atomic_write_text(_run_path(out, task), json_text(result.rows, settings))
+
+
+def _reuse(out: Path, task: RunTask) -> TaskResult | None:
+    """The finished run of ``task`` saved in ``out``, if it is the same run."""
+    path = _run_path(out, task)
+    if not path.exists():
+        return None
+    try:
+        settings, rows = read_results_json(path)
+    except ResultsFormatError:
+        return None  # unreadable: run it again
+    if settings.get("protocol") != _plain(task.protocol.to_dict()):
+        changed = sorted(
+            k
+            for k, v in _plain(task.protocol.to_dict()).items()
+            if settings.get("protocol", {}).get(k) != v
+        )
+        raise ConfigError(
+            f"resume: {path} was made with other settings ({', '.join(changed)} differ); "
+            "use another folder, or run without resume to start afresh"
+        )
+    if settings.get("budget") != task.budget:
+        return None
+    if task.phase == "source" and not all(p.exists() for p in source_outputs(task)):
+        return None
+    return TaskResult(task, tuple(rows), wall_time=float(settings.get("wall_time", 0.0)))
+
+
+def _run_round(
+    tasks: Sequence[RunTask], out: Path, resume: bool, reused: list[TaskResult], **kw: Any
+) -> list[TaskResult]:
+    done = {}
+    if resume:
+        for i, task in enumerate(tasks):
+            old = _reuse(out, task)
+            if old is not None:
+                done[i] = old
+                reused.append(old)
+    todo = [t for i, t in enumerate(tasks) if i not in done]
+    fresh = iter(run_tasks(run_task, todo, on_result=lambda r: _save_run(out, r), **kw))
+    return [done[i] if i in done else next(fresh) for i in range(len(tasks))]
+
+
+def _source_steps(results: Sequence[TaskResult], method: str) -> dict[int, int]:
+    return {
+        r.task.seed: sum(row.behaviors for row in r.rows)
+        for r in results
+        if r.ok and r.task.phase == "source" and r.task.method == method
+    }
+
+
+def _skip(tasks: Sequence[RunTask], ok_seeds: Mapping[str, set[int]]) -> tuple[list, list]:
+    """Tasks whose source run succeeded, and failed results for the others."""
+    runnable, skipped = [], []
+    for t in tasks:
+        needs = t.method if t.phase == "target" and t.method in BASELINE_OF else None
+        if t.phase == "source" and t.method in SB3_TRANSFER_METHODS:
+            needs = None  # made only for seeds whose two-level source run succeeded
+        if needs is None or t.seed in ok_seeds.get(needs, set()):
+            runnable.append(t)
+        else:
+            skipped.append(TaskResult(t, (), f"SourceFailed: no source run for seed {t.seed}"))
+    return runnable, skipped
+
+
+# --- the report ---------------------------------------------------------------------
+
+
+def _ratio_text(numerator: float, denominator: float) -> str:
+    if math.isinf(denominator):
+        return "n/a (the transferred policy did not reach the threshold)"
+    if math.isinf(numerator):
+        return "∞ (it never reached the threshold)"
+    return f"{numerator / denominator:.1f}"
+
+
+def _goal_lines(summaries: Sequence[MethodSummary], multiplier: float) -> list[str]:
+    by = {s.method: s for s in summaries}
     lines = ["", "## Goals", ""]
     transfer = by.get(TRANSFER_METHOD)
-    sb3 = [by[m] for m in SB3_METHODS if m in by]
-    if transfer is not None and sb3:
-        best = min(sb3, key=lambda s: s.steps_to_threshold.mean)
-        t_steps = transfer.steps_to_threshold.mean
-        b_steps = best.steps_to_threshold.mean
-        if math.isinf(t_steps):
-            ratio = "n/a (the transferred policy did not reach the threshold)"
-        elif math.isinf(b_steps):
-            # Never reached: each run's whole budget is a lower bound on its steps.
-            ratio = (
-                f"> {sb3_steps / t_steps:.1f} (no SB3 agent reached the threshold within "
-                f"its {sb3_steps} steps per house)"
-            )
-        else:
-            ratio = f"{b_steps / t_steps:.1f}"
+    if transfer is None:
+        return [*lines, "- two-level-transfer did not run: no goal to check."]
+    sb3_transfer = [by[m] for m in SB3_TRANSFER_METHODS if m in by]
+    sb3_any = sb3_transfer + [by[m] for m in SB3_METHODS if m in by]
+    if sb3_transfer:
+        best = min(sb3_transfer, key=lambda s: s.target_steps.mean)
         lines.append(
-            f"- behavior steps to the threshold, best SB3 agent ({best.method}) / "
-            f"transferred policy: {ratio}"
+            f"- target steps to {transfer.threshold:g}, best SB3 transfer agent "
+            f"({best.method}, source budget ×{multiplier:g}) / two-level-transfer: "
+            f"{_ratio_text(best.target_steps.mean, transfer.target_steps.mean)} "
+            f"({best.target_steps.format(0)} against {transfer.target_steps.format(0)})"
         )
-    paper = by.get("paper-policy")
-    if transfer is not None:
-        lines.append(f"- SPL of the transferred policy: {transfer.spl.format()}")
-        if paper is not None:
-            lines.append(f"- SPL of the paper's hand-written policy: {paper.spl.format()}")
-        lines.append(f"- jumpstart (first-episode success): {transfer.jumpstart.format()}")
+    if sb3_any:
+        best = min(sb3_any, key=lambda s: s.total_steps.mean)
+        lines.append(
+            f"- total steps (source share included), best SB3 agent ({best.method}) / "
+            f"two-level-transfer: {_ratio_text(best.total_steps.mean, transfer.total_steps.mean)}"
+            f" ({best.total_steps.format(0)} against {transfer.total_steps.format(0)})"
+        )
+    lines.append(f"- SPL of the transferred policy: {transfer.spl.format()}")
+    if "paper-policy" in by:
+        lines.append(f"- SPL of the paper's hand-written policy: {by['paper-policy'].spl.format()}")
+    lines.append(
+        f"- first-episode success of two-level-transfer: {transfer.first_success.format()}"
+    )
+    if transfer.jumpstart is not None:
+        lines.append(f"- jumpstart over {transfer.baseline}: {transfer.jumpstart.format()}")
     return lines
+
+
+def _offsets(rows: Sequence[EpisodeRow], houses: int) -> dict[tuple[str, int], float]:
+    """Each (method, seed)'s source steps divided over the target houses."""
+    offsets: dict[tuple[str, int], float] = {}
+    for row in rows:
+        if row.phase == "source":
+            key = (row.method, row.seed)
+            offsets[key] = offsets.get(key, 0.0) + row.behaviors / houses
+    return offsets
 
 
 def run_transfer_benchmark(
     protocol: TransferProtocol,
     out_dir: str | Path,
     jobs: int = 1,
-    backend: str = "loky",
+    backend: str = "processes",
     progress: bool = True,
     address: str | None = None,
+    resume: bool = False,
+    retries: int = 2,
 ) -> TransferReport:
-    """Run ``protocol`` and write its result files into ``out_dir``."""
+    """Run ``protocol`` and write its result files into ``out_dir``.
+
+    With ``resume`` the runs already saved in ``out_dir/runs`` by the same protocol
+    are reused; without it they are replaced.
+
+    Raises:
+        ConfigError: ``resume`` and the saved runs were made with other settings.
+    """
     start = time.perf_counter()
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    first, second = make_tasks(protocol, out / "policies")
-    results = run_tasks(
-        run_task, first, jobs=jobs, backend=backend, progress=progress, address=address
-    )
-    if second:
-        # Target runs of the transfer method need their seed's source policy.
-        ok_seeds = {r.task.seed for r in results if r.ok and r.task.phase == "source"}
-        runnable = [t for t in second if t.seed in ok_seeds]
-        skipped = [
-            TaskResult(t, (), f"SourceFailed: no source policy for seed {t.seed}")
-            for t in second
-            if t.seed not in ok_seeds
-        ]
-        results += run_tasks(
-            run_task, runnable, jobs=jobs, backend=backend, progress=progress, address=address
-        )
-        results += skipped
-    agent_seconds = sum(r.wall_time for r in results)
+    (out / "runs").mkdir(parents=True, exist_ok=True)
+    if not resume:
+        for old in (out / "runs").glob("*.json"):
+            old.unlink()
+    kw = dict(jobs=jobs, backend=backend, progress=progress, address=address, retries=retries)
+    policies = out / "policies"
+    reused: list[TaskResult] = []
+    results = _run_round(make_rounds(protocol, policies, 0), out, resume, reused, **kw)
+    steps = _source_steps(results, TRANSFER_METHOD)
+    ok = {TRANSFER_METHOD: set(steps)}
+    for round_index in (1, 2):
+        tasks = make_rounds(protocol, policies, round_index, steps)
+        runnable, skipped = _skip(tasks, ok)
+        results += _run_round(runnable, out, resume, reused, **kw) + skipped
+        for method in SB3_TRANSFER_METHODS:
+            ok[method] = set(_source_steps(results, method))
+    reused_ids = {id(r) for r in reused}
+    agent_seconds = sum(r.wall_time for r in results if id(r) not in reused_ids)
     t_write = time.perf_counter()
     rows = collect_rows(results)
     failed = tuple(failures(results))
-    timing = {"agent_seconds": agent_seconds}
-    write_results(rows, out, settings={**protocol.to_dict(), **timing})
-    summaries = summarize(rows, threshold=protocol.threshold, window=protocol.window, first=1)
-    write_summary_md(summaries, out / "summary.md", title="Transfer benchmark")
-    from wrra.bench.plots import plot_curves
-
+    write_results(rows, out, settings={**protocol.to_dict(), "agent_seconds": agent_seconds})
+    summaries = summarize(
+        rows,
+        threshold=protocol.threshold,
+        window=protocol.window,
+        first=1,
+        baselines=BASELINE_OF,
+    )
+    summaries.sort(key=lambda s: METHODS.index(s.method) if s.method in METHODS else len(METHODS))
     if rows:
-        plot_curves(rows, out / "curves.png", x="behavior_steps", window=protocol.window)
+        houses = len(protocol.targets())
+        common = dict(window=protocol.window, families=METHOD_FAMILIES)
+        plot_curves(rows, out / "curves.png", x="behavior_steps", **common)
+        plot_curves(
+            rows,
+            out / "curves_total.png",
+            x="total_steps",
+            offsets=_offsets(rows, houses),
+            **common,
+        )
     if failed:
         text = "\n\n".join(f"{r.describe()}\n{r.traceback or ''}" for r in failed)
-        (out / "failures.txt").write_text(text + "\n", encoding="utf-8")
+        atomic_write_text(out / "failures.txt", text + "\n")
     elapsed = time.perf_counter() - start
     harness = time.perf_counter() - t_write
     # Dispatch overhead and idle workers: the wall clock the runs did not fill.
-    idle = max(0.0, (elapsed - harness) * min(max(1, jobs), max(1, len(results))) - agent_seconds)
-    lines = _goal_lines(summaries, protocol.sb3_steps)
+    idle = max(0.0, (elapsed - harness) * max(1, jobs) - agent_seconds)
+    lines = _goal_lines(summaries, protocol.sb3_source_multiplier)
     lines += [
         "",
         "## Cost",
         "",
-        f"- runs: {len(results)} ({len(failed)} failed)",
+        f"- runs: {len(results)} ({len(failed)} failed, {len(reused)} reused from an earlier run)",
         f"- agents and their envs (summed over runs): {agent_seconds:.1f} s",
         f"- harness (result files, summary, plots): {harness:.1f} s",
         f"- dispatch and idle workers (worker-seconds not spent in runs): {idle:.1f} s",
         f"- wall clock: {elapsed:.1f} s with {jobs} job(s), backend {backend}",
     ]
-    with open(out / "summary.md", "a", encoding="utf-8") as fh:
-        fh.write("\n".join(lines) + "\n")
-    return TransferReport(out, tuple(summaries), failed, agent_seconds, harness, elapsed)
+    write_summary_md(summaries, out / "summary.md", "Transfer benchmark", "\n".join(lines))
+    return TransferReport(
+        out, tuple(summaries), failed, agent_seconds, harness, elapsed, len(reused)
+    )

@@ -1,90 +1,181 @@
-"""``wrra bench``: the transfer benchmark and the speed benchmarks."""
+"""``wrra bench``: the transfer benchmark and the speed benchmarks.
+
+The transfer benchmark's options are made from
+:class:`~wrra.bench.protocol.TransferProtocol`'s fields (:func:`add_protocol_arguments`),
+so the command line and the library share one set of defaults.
+"""
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
+from typing import Any
 
-from wrra.cli import CommandError
+from wrra.commands._checks import check_output_dir, positive_int
+from wrra.errors import CommandError, ConfigError, WrraError
+from wrra.markdown import markdown_table
+
+__all__ = ["add_protocol_arguments", "protocol_from_args", "run_and_report"]
+
+# Options for TransferProtocol fields: (flag, argparse keywords, help).
+_PROTOCOL_OPTIONS: dict[str, tuple[str, dict[str, Any], str]] = {
+    "source_family": (
+        "--source-family",
+        {"metavar": "FAMILY"},
+        "layout family of the source houses",
+    ),
+    "target_families": (
+        "--target-family",
+        {"nargs": "+", "metavar": "FAMILY"},
+        "layout families of the unseen target houses (one or more)",
+    ),
+    "target_layouts": (
+        "--target-layout",
+        {"nargs": "+", "metavar": "FILE"},
+        "your own houses as targets: layout JSON files or preset names (replace the families)",
+    ),
+    "source_houses": ("--source-houses", {"type": positive_int}, "source houses drawn from"),
+    "source_episodes": (
+        "--source-episodes",
+        {"type": positive_int},
+        "two-level SARSA episodes on source houses per seed",
+    ),
+    "target_houses": ("--target-houses", {"type": positive_int}, "target houses per family"),
+    "target_episodes": (
+        "--target-episodes",
+        {"type": positive_int},
+        "episodes per target house of the tabular and fixed methods",
+    ),
+    "sb3_steps": ("--sb3-steps", {"type": positive_int}, "behavior steps per SB3 target run"),
+    "sb3_source_multiplier": (
+        "--sb3-source-multiplier",
+        {"type": float, "metavar": "K"},
+        "SB3 pre-training budget: K times two-level SARSA's source steps",
+    ),
+    "seeds": ("--seeds", {"type": positive_int}, "number of seeds"),
+    "max_behaviors": ("--max-behaviors", {"type": positive_int}, "behaviors per episode"),
+    "threshold": ("--threshold", {"type": float}, "success rate that counts as learned"),
+    "window": ("--window", {"type": positive_int}, "moving-average window in episodes"),
+    "methods": ("--methods", {"nargs": "+", "metavar": "M"}, "methods to run"),
+}
+_TUPLES = ("target_families", "target_layouts", "methods")
+
+
+def _shown(value: Any) -> str:
+    return " ".join(value) if isinstance(value, tuple) else str(value)
+
+
+def add_protocol_arguments(
+    parser: argparse.ArgumentParser, defaults: Any, quick: Any | None = None
+) -> None:
+    """One option per :data:`_PROTOCOL_OPTIONS` field; its help shows the default read
+    from ``defaults`` (a :class:`TransferProtocol`) and, if given, ``quick``'s."""
+    for name, (flag, kwargs, text) in _PROTOCOL_OPTIONS.items():
+        default = getattr(defaults, name)
+        shown = _shown(default) or "none"
+        if quick is not None and getattr(quick, name) != default:
+            shown += f"; with --quick {_shown(getattr(quick, name))}"
+        parser.add_argument(flag, dest=name, default=None, help=f"{text} ({shown})", **kwargs)
+
+
+def protocol_from_args(args: argparse.Namespace, base: Any) -> Any:
+    """``base`` with the protocol options given on the command line.
+
+    Raises:
+        CommandError: the settings are invalid or a ``--target-layout`` is unreadable.
+    """
+    from wrra.envs.presets import load_layout
+
+    changes = {}
+    for name in _PROTOCOL_OPTIONS:
+        value = getattr(args, name, None)
+        if value is not None:
+            changes[name] = tuple(value) if name in _TUPLES else value
+    try:
+        protocol = dataclasses.replace(base, **changes)
+        for spec in protocol.target_layouts:
+            load_layout(spec)  # a bad file fails here, before any run
+    except (WrraError, OSError) as exc:
+        raise CommandError(str(exc)) from exc
+    return protocol
+
+
+def add_run_arguments(parser: argparse.ArgumentParser) -> None:
+    """Where and how the runs go: --out, --resume, --jobs, --backend."""
+    from wrra.bench.runner import BACKENDS
+
+    parser.add_argument("--out", required=True, metavar="DIR", help="folder for the result files")
+    parser.add_argument(
+        "--resume",
+        action="store_true",
+        help="reuse the runs already finished in --out (same settings), run the rest",
+    )
+    parser.add_argument("--jobs", type=positive_int, default=2, help="parallel runs (2)")
+    parser.add_argument("--backend", choices=BACKENDS, default="processes")
+    parser.add_argument("--address", help="Ray cluster address (else $RAY_ADDRESS or local)")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from wrra.bench.protocol import TransferProtocol
+
     sub = parser.add_subparsers(dest="bench_command", metavar="BENCHMARK")
     sub.required = True
     t = sub.add_parser("transfer", help="transfer learning: every method on unseen houses")
     t.add_argument("--quick", action="store_true", help="the small benchmark (minutes)")
-    t.add_argument("--methods", nargs="+", metavar="M", help="methods to run (default: all)")
-    t.add_argument("--seeds", type=int, help="number of seeds")
-    t.add_argument("--source-episodes", type=int, help="source episodes per seed")
-    t.add_argument("--target-houses", type=int, help="unseen target houses")
-    t.add_argument("--target-episodes", type=int, help="episodes per target house")
-    t.add_argument("--sb3-steps", type=int, help="behavior steps per SB3 run")
-    t.add_argument("--jobs", type=int, default=2, help="parallel runs (default 2)")
-    t.add_argument("--backend", choices=("loky", "ray", "serial"), default="loky")
-    t.add_argument("--address", help="Ray cluster address (else $RAY_ADDRESS or local)")
-    t.add_argument("--out", required=True, metavar="DIR", help="folder for the result files")
-    t.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_protocol_arguments(t, TransferProtocol(), TransferProtocol.quick())
+    add_run_arguments(t)
     lr = sub.add_parser("learning", help="two-level SARSA's learning and transfer goals")
-    lr.add_argument("--seeds", type=int, default=5)
-    lr.add_argument("--paper-episodes", type=int, default=100)
-    lr.add_argument("--target-houses", type=int, default=20)
-    lr.add_argument("--target-episodes", type=int, default=40)
-    lr.add_argument("--source-episodes", type=int, default=300)
-    lr.add_argument("--jobs", type=int, default=2)
+    lr.add_argument("--seeds", type=positive_int, default=5)
+    lr.add_argument("--paper-episodes", type=positive_int, default=100)
+    lr.add_argument("--target-houses", type=positive_int, default=20)
+    lr.add_argument("--target-episodes", type=positive_int, default=40)
+    lr.add_argument("--source-episodes", type=positive_int, default=300)
+    lr.add_argument("--jobs", type=positive_int, default=2)
     lr.add_argument("--out", metavar="DIR", help="also write the rows and learning.md here")
     kb = sub.add_parser("kb", help="knowledge base: numpy against pgmpy place inference")
-    kb.add_argument("--repeats", type=int, default=200)
+    kb.add_argument("--repeats", type=positive_int, default=200)
     kb.add_argument("--json", action="store_true")
     world = sub.add_parser("world", help="world: tick and behavior cost against pymunk")
     world.add_argument("--json", action="store_true")
     sarsa = sub.add_parser("sarsa", help="SARSA step cost against a plain reference")
-    sarsa.add_argument("--steps", type=int, default=20000)
+    sarsa.add_argument("--steps", type=positive_int, default=20000)
 
 
 def _transfer(args: argparse.Namespace) -> int:
-    from wrra.bench.protocol import METHODS, TransferProtocol
-    from wrra.errors import ConfigError
+    from wrra.bench.protocol import TransferProtocol
 
-    overrides = {
-        "seeds": args.seeds,
-        "source_episodes": args.source_episodes,
-        "target_houses": args.target_houses,
-        "target_episodes": args.target_episodes,
-        "sb3_steps": args.sb3_steps,
-    }
-    overrides = {k: v for k, v in overrides.items() if v is not None}
-    if args.methods:
-        unknown = [m for m in args.methods if m not in METHODS]
-        if unknown:
-            raise CommandError(f"unknown method(s) {unknown}; choose from {', '.join(METHODS)}")
-        overrides["methods"] = tuple(args.methods)
-    try:
-        protocol = (
-            TransferProtocol.quick(**overrides) if args.quick else TransferProtocol(**overrides)
-        )
-    except ConfigError as exc:
-        raise CommandError(str(exc)) from exc
-    return run_and_report(protocol, args)
+    check_output_dir(args.out, "--out")
+    base = TransferProtocol.quick() if args.quick else TransferProtocol()
+    return run_and_report(protocol_from_args(args, base), args)
 
 
-def run_and_report(protocol, args: argparse.Namespace) -> int:
+def run_and_report(protocol: Any, args: argparse.Namespace) -> int:
     """Run a transfer protocol as the arguments say; print the summary and failures.
 
     Exit code 1 when a run failed (the others are written all the same)."""
     from wrra.bench.transfer import run_transfer_benchmark
 
-    report = run_transfer_benchmark(
-        protocol,
-        args.out,
-        jobs=args.jobs,
-        backend=args.backend,
-        progress=not args.no_progress,
-        address=getattr(args, "address", None),
-    )
+    try:
+        report = run_transfer_benchmark(
+            protocol,
+            args.out,
+            jobs=args.jobs,
+            backend=args.backend,
+            progress=not args.no_progress,
+            address=getattr(args, "address", None),
+            resume=args.resume,
+        )
+    except ConfigError as exc:
+        raise CommandError(str(exc)) from exc
     print((report.out_dir / "summary.md").read_text(encoding="utf-8"))
     for failed in report.failed:
         print(f"failed: {failed.describe()}")
-    print(f"results in {report.out_dir}/ (results.csv, results.json, summary.md, curves.png)")
+    print(
+        f"results in {report.out_dir}/ (results.csv, results.json, summary.md, curves.png, "
+        "curves_total.png, runs/)"
+    )
     return 1 if report.failed else 0
 
 
@@ -95,6 +186,8 @@ def run(args: argparse.Namespace) -> int:
     if name == "learning":
         from wrra.bench.learning import run_learning_benchmark
 
+        if args.out is not None:
+            check_output_dir(args.out, "--out")
         print(
             run_learning_benchmark(
                 seeds=args.seeds,
@@ -129,9 +222,8 @@ def run(args: argparse.Namespace) -> int:
 def _table(rows: list[dict]) -> str:
     """Rows of dicts as a markdown table (numbers to 3 significant digits)."""
     keys = list(dict.fromkeys(k for r in rows for k in r))
-    lines = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
-    for r in rows:
-        values = (r.get(k, "") for k in keys)
-        cells = [f"{v:.3g}" if isinstance(v, float) else str(v) for v in values]
-        lines.append("| " + " | ".join(cells) + " |")
-    return "\n".join(lines)
+    cells = [
+        [f"{v:.3g}" if isinstance(v, float) else str(v) for v in (r.get(k, "") for k in keys)]
+        for r in rows
+    ]
+    return markdown_table(keys, cells)

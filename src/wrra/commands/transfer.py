@@ -1,45 +1,37 @@
 """``wrra transfer``: learn on source houses, transfer π_ab, learn on unseen houses,
-and compare with learning from scratch on the same targets and seeds."""
+and compare with learning from scratch on the same targets and seeds.
+
+The options and their defaults are the transfer benchmark's
+(:class:`~wrra.bench.protocol.TransferProtocol`), with two methods only.
+"""
 
 from __future__ import annotations
 
 import argparse
 
-from wrra.cli import CommandError
+from wrra.commands._checks import check_output_dir
+from wrra.commands.bench import (
+    add_protocol_arguments,
+    add_run_arguments,
+    protocol_from_args,
+    run_and_report,
+)
+
+#: The methods this command compares.
+METHODS = ("two-level-scratch", "two-level-transfer")
+
+
+def _base():
+    from wrra.bench.protocol import TransferProtocol
+
+    return TransferProtocol(methods=METHODS)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--source-family", choices=("train", "eval"), default="train")
-    parser.add_argument("--target-family", choices=("train", "eval"), default="eval")
-    parser.add_argument("--source-houses", type=int, default=40)
-    parser.add_argument("--source-episodes", type=int, default=300)
-    parser.add_argument("--target-houses", type=int, default=20)
-    parser.add_argument("--target-episodes", type=int, default=30)
-    parser.add_argument("--seeds", type=int, default=5)
-    parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--backend", choices=("loky", "ray", "serial"), default="loky")
-    parser.add_argument("--out", required=True, metavar="DIR")
-    parser.add_argument("--no-progress", action="store_true")
+    add_protocol_arguments(parser, _base())
+    add_run_arguments(parser)
 
 
 def run(args: argparse.Namespace) -> int:
-    from wrra.bench.protocol import TransferProtocol
-    from wrra.commands.bench import run_and_report
-    from wrra.errors import ConfigError
-
-    if args.source_family == args.target_family:
-        raise CommandError("source and target families must differ (targets must be unseen)")
-    try:
-        protocol = TransferProtocol(
-            source_family=args.source_family,
-            target_family=args.target_family,
-            source_houses=args.source_houses,
-            source_episodes=args.source_episodes,
-            target_houses=args.target_houses,
-            target_episodes=args.target_episodes,
-            seeds=args.seeds,
-            methods=("two-level-scratch", "two-level-transfer"),
-        )
-    except ConfigError as exc:
-        raise CommandError(str(exc)) from exc
-    return run_and_report(protocol, args)
+    check_output_dir(args.out, "--out")
+    return run_and_report(protocol_from_args(args, _base()), args)
