@@ -1,5 +1,8 @@
 """MaskablePPO and DQN from stable-baselines3 on flat features of the house task.
 
+Each agent learns on train-family houses for exactly ``--steps`` behavior steps (PPO's
+rollout is fitted to the budget), then acts greedily on unseen eval-family houses.
+
 python examples/sb3_flat_baseline.py [--steps 3000] [--eval-episodes 10]
 """
 
@@ -8,10 +11,9 @@ from __future__ import annotations
 import argparse
 
 import gymnasium
-from sb3_contrib import MaskablePPO
-from stable_baselines3 import DQN
 
 import wrra  # noqa: F401  (registers the wrra/... ids)
+from wrra.baselines.sb3_agents import train_sb3
 from wrra.relational import FlatFeatures
 
 
@@ -38,10 +40,8 @@ def main(argv: list[str] | None = None) -> dict[str, float]:
     args = parser.parse_args(argv)
 
     train = FlatFeatures(gymnasium.make("wrra/House-v0", houses=20))
-    ppo = MaskablePPO("MlpPolicy", train, n_steps=128, batch_size=64, seed=0, verbose=0)
-    ppo.learn(total_timesteps=args.steps)
-    dqn = DQN("MlpPolicy", train, learning_starts=100, seed=0, verbose=0)
-    dqn.learn(total_timesteps=args.steps)
+    ppo, _ = train_sb3("maskable_ppo", train, args.steps, seed=0)
+    dqn, _ = train_sb3("dqn", train, args.steps, seed=0)
 
     result = {
         "maskable_ppo_success": evaluate(ppo, args.eval_episodes, masked=True),

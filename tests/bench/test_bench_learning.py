@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import math
 
-from wrra.bench.schema import EpisodeRow
-
 from wrra.bench.learning import run_learning_benchmark, steps_to_criterion
+from wrra.bench.schema import EpisodeRow
 
 
 def _rows(successes, behaviors):

@@ -15,6 +15,9 @@ from typing import Any
 
 import numpy as np
 
+from wrra.envs.house_env import HouseEnv
+from wrra.envs.layout import Start
+from wrra.envs.oracle import oracle_route
 from wrra.relational.logic import Atom, Situation
 from wrra.relational.records import EpisodeRecord
 from wrra.relational.vocabulary import EXPLORATION, FIND_DOOR
@@ -75,9 +78,6 @@ class OracleAgent:
     """
 
     def __call__(self, env: Any, situation: Situation, valid: tuple[Atom, ...]) -> Atom:
-        from wrra.envs.layout import Start
-        from wrra.envs.oracle import oracle_route
-
         base = env.unwrapped
         if situation.holds("inUnknownRoom") and not base.perception.is_explored():
             return EXPLORATION
@@ -183,8 +183,6 @@ def oracle_path_length(layout: Any, max_behaviors: int = 60) -> float:
     room must be looked around before its doors can be used, and the target room before
     it is recognised. The oracle's SPL is therefore 1.
     """
-    from wrra.envs.house_env import HouseEnv
-
     env = HouseEnv(layout=layout, max_behaviors=max_behaviors)
     (record,) = run_episodes(env, OracleAgent(), 1)
     if not record.success:

@@ -168,9 +168,10 @@ def plot_curves(
     """Small multiples: one column per method family, one row per metric, to a PNG.
 
     Each panel draws its family's methods with their 95% bands, and the
-    ``references`` (the oracle and the paper's policy) as dashed lines, so every
-    family is read against the same yardsticks. Methods in no family get a panel
-    of their own (``"other"``). See :func:`curve_bands` for how runs are combined.
+    ``references`` (the oracle and the paper's policy) as dashed horizontal lines at
+    their mean, so every family is read against the same yardsticks. Methods in no
+    family get a panel of their own (``"other"``). See :func:`curve_bands` for how runs
+    are combined.
     ``xscale="auto"`` picks log x when budgets differ by orders of magnitude
     (:func:`choose_xscale`). The PNG is written atomically.
 
@@ -194,22 +195,19 @@ def plot_curves(
         xscale = choose_xscale(all_bands[metrics[0]])
     fig = Figure(figsize=(3.6 * len(panels), 3.0 * len(metrics) + 0.6), layout="constrained")
     grid = fig.subplots(len(metrics), len(panels), squeeze=False, sharey="row", sharex=True)
-    colors = {m: f"C{i % 10}" for i, m in enumerate(present)}
+    # No grey (C7): grey is for the reference lines.
+    palette = [f"C{i}" for i in range(10) if i != 7]
+    colors = {m: palette[i % len(palette)] for i, m in enumerate(present)}
     for r, metric in enumerate(metrics):
         by_method = {b.method: b for b in all_bands[metric]}
         for c, (family, methods) in enumerate(panels):
             ax = grid[r][c]
             for ref in references:
                 if ref in by_method and ref not in methods:
-                    band = by_method[ref]
-                    ax.plot(
-                        band.x,
-                        band.mean,
-                        "--",
-                        color="0.35" if ref == references[0] else "0.6",
-                        linewidth=1.0,
-                        label=ref,
-                    )
+                    # A fixed policy's curve is flat: its mean spans the whole panel.
+                    level = float(np.mean(by_method[ref].mean))
+                    shade = "0.3" if ref == references[0] else "0.6"
+                    ax.axhline(level, linestyle="--", color=shade, linewidth=1.0, label=ref)
             for method in methods:
                 band = by_method[method]
                 ax.plot(band.x, band.mean, color=colors[method], label=method, linewidth=1.6)

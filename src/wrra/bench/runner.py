@@ -28,6 +28,7 @@ import time
 import traceback
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
+from multiprocessing.connection import Connection, wait
 from typing import Any
 
 from wrra.bench.schema import EpisodeRow
@@ -237,8 +238,6 @@ class _Worker:
     ``index`` is the task it has in flight."""
 
     def __init__(self) -> None:
-        from multiprocessing.connection import Connection
-
         from_parent, to_child = os.pipe()  # (read end, write end)
         from_child, to_parent = os.pipe()
         # The workers import what this process imports, from the same paths.
@@ -274,8 +273,6 @@ def _run_processes(
     retries: int,
     record: Callable[..., None],
 ) -> None:
-    from multiprocessing.connection import wait
-
     queue = list(range(len(tasks)))
     queue.reverse()  # pop() from the end takes tasks in order
     attempts = [0] * len(tasks)
@@ -344,7 +341,7 @@ def _run_ray(
         if address:
             ray.init(address=address)
         else:
-            # Local workers get the driver's import path, as joblib's processes do, so a
+            # Local workers get the driver's import path, as the local workers do, so a
             # task function importable here is importable there.
             path = os.pathsep.join(p for p in sys.path if p)
             ray.init(

@@ -165,6 +165,16 @@ def _ratio_text(numerator: float, denominator: float) -> str:
     return f"{numerator / denominator:.1f}"
 
 
+def _best_by(steps: str):
+    """Fewest steps first; among agents that never got there, the most seeds that did
+    on some house, then the highest success rate."""
+
+    def key(s: MethodSummary) -> tuple[float, int, float]:
+        return (getattr(s, steps).mean, -s.threshold_reached, -s.success_rate.mean)
+
+    return key
+
+
 def _goal_lines(summaries: Sequence[MethodSummary], multiplier: float) -> list[str]:
     by = {s.method: s for s in summaries}
     lines = ["", "## Goals", ""]
@@ -174,7 +184,7 @@ def _goal_lines(summaries: Sequence[MethodSummary], multiplier: float) -> list[s
     sb3_transfer = [by[m] for m in SB3_TRANSFER_METHODS if m in by]
     sb3_any = sb3_transfer + [by[m] for m in SB3_METHODS if m in by]
     if sb3_transfer:
-        best = min(sb3_transfer, key=lambda s: s.target_steps.mean)
+        best = min(sb3_transfer, key=_best_by("target_steps"))
         lines.append(
             f"- target steps to {transfer.threshold:g}, best SB3 transfer agent "
             f"({best.method}, source budget ×{multiplier:g}) / two-level-transfer: "
@@ -182,7 +192,7 @@ def _goal_lines(summaries: Sequence[MethodSummary], multiplier: float) -> list[s
             f"({best.target_steps.format(0)} against {transfer.target_steps.format(0)})"
         )
     if sb3_any:
-        best = min(sb3_any, key=lambda s: s.total_steps.mean)
+        best = min(sb3_any, key=_best_by("total_steps"))
         lines.append(
             f"- total steps (source share included), best SB3 agent ({best.method}) / "
             f"two-level-transfer: {_ratio_text(best.total_steps.mean, transfer.total_steps.mean)}"

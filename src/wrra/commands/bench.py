@@ -12,9 +12,17 @@ import dataclasses
 import json
 from typing import Any
 
+from wrra.bench.learning import run_learning_benchmark
+from wrra.bench.protocol import TransferProtocol
+from wrra.bench.runner import BACKENDS
+from wrra.bench.transfer import run_transfer_benchmark
 from wrra.commands._checks import check_output_dir, positive_int
+from wrra.envs.bench import run_world_benchmark
+from wrra.envs.presets import load_layout
 from wrra.errors import CommandError, ConfigError, WrraError
+from wrra.kb.bench import format_table, run_kb_benchmark
 from wrra.markdown import markdown_table
+from wrra.relational.bench import sarsa_step_cost
 
 __all__ = ["add_protocol_arguments", "protocol_from_args", "run_and_report"]
 
@@ -67,7 +75,9 @@ def _shown(value: Any) -> str:
 
 
 def add_protocol_arguments(
-    parser: argparse.ArgumentParser, defaults: Any, quick: Any | None = None
+    parser: argparse.ArgumentParser,
+    defaults: TransferProtocol,
+    quick: TransferProtocol | None = None,
 ) -> None:
     """One option per :data:`_PROTOCOL_OPTIONS` field; its help shows the default read
     from ``defaults`` (a :class:`TransferProtocol`) and, if given, ``quick``'s."""
@@ -79,14 +89,12 @@ def add_protocol_arguments(
         parser.add_argument(flag, dest=name, default=None, help=f"{text} ({shown})", **kwargs)
 
 
-def protocol_from_args(args: argparse.Namespace, base: Any) -> Any:
+def protocol_from_args(args: argparse.Namespace, base: TransferProtocol) -> TransferProtocol:
     """``base`` with the protocol options given on the command line.
 
     Raises:
         CommandError: the settings are invalid or a ``--target-layout`` is unreadable.
     """
-    from wrra.envs.presets import load_layout
-
     changes = {}
     for name in _PROTOCOL_OPTIONS:
         value = getattr(args, name, None)
@@ -103,8 +111,6 @@ def protocol_from_args(args: argparse.Namespace, base: Any) -> Any:
 
 def add_run_arguments(parser: argparse.ArgumentParser) -> None:
     """Where and how the runs go: --out, --resume, --jobs, --backend."""
-    from wrra.bench.runner import BACKENDS
-
     parser.add_argument("--out", required=True, metavar="DIR", help="folder for the result files")
     parser.add_argument(
         "--resume",
@@ -118,8 +124,6 @@ def add_run_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from wrra.bench.protocol import TransferProtocol
-
     sub = parser.add_subparsers(dest="bench_command", metavar="BENCHMARK")
     sub.required = True
     t = sub.add_parser("transfer", help="transfer learning: every method on unseen houses")
@@ -144,19 +148,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _transfer(args: argparse.Namespace) -> int:
-    from wrra.bench.protocol import TransferProtocol
-
     check_output_dir(args.out, "--out")
     base = TransferProtocol.quick() if args.quick else TransferProtocol()
     return run_and_report(protocol_from_args(args, base), args)
 
 
-def run_and_report(protocol: Any, args: argparse.Namespace) -> int:
+def run_and_report(protocol: TransferProtocol, args: argparse.Namespace) -> int:
     """Run a transfer protocol as the arguments say; print the summary and failures.
 
     Exit code 1 when a run failed (the others are written all the same)."""
-    from wrra.bench.transfer import run_transfer_benchmark
-
     try:
         report = run_transfer_benchmark(
             protocol,
@@ -184,8 +184,6 @@ def run(args: argparse.Namespace) -> int:
     if name == "transfer":
         return _transfer(args)
     if name == "learning":
-        from wrra.bench.learning import run_learning_benchmark
-
         if args.out is not None:
             check_output_dir(args.out, "--out")
         print(
@@ -201,19 +199,13 @@ def run(args: argparse.Namespace) -> int:
         )
         return 0
     if name == "kb":
-        from wrra.kb.bench import format_table, run_kb_benchmark
-
         rows = run_kb_benchmark(args.repeats)
         print(json.dumps(rows, indent=2) if args.json else format_table(rows))
         return 0
     if name == "world":
-        from wrra.envs.bench import run_world_benchmark
-
         rows = run_world_benchmark()
         print(json.dumps(rows, indent=2) if args.json else _table(rows))
         return 0
-    from wrra.relational.bench import sarsa_step_cost
-
     cost = sarsa_step_cost(args.steps)
     print(_table([{"measure": k, "value": v} for k, v in cost.items()]))
     return 0

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 
+from wrra.bench.protocol import TransferProtocol
 from wrra.commands._checks import check_output_dir
 from wrra.commands.bench import (
     add_protocol_arguments,
@@ -21,9 +22,7 @@ from wrra.commands.bench import (
 METHODS = ("two-level-scratch", "two-level-transfer")
 
 
-def _base():
-    from wrra.bench.protocol import TransferProtocol
-
+def _base() -> TransferProtocol:
     return TransferProtocol(methods=METHODS)
 
 
