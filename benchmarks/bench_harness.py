@@ -112,7 +112,8 @@ def main() -> None:
     table.append(("read_rows csv (validated)", timed(lambda: read_rows(out / "results.csv"))))
     table.append(("read_rows json (validated)", timed(lambda: read_rows(out / "results.json"))))
     summaries = []
-    table.append(("summarize", timed(lambda: summaries.extend(summarize(rows, scratch="m0")))))
+    pairs = {"m1": "m0"}
+    table.append(("summarize", timed(lambda: summaries.extend(summarize(rows, baselines=pairs)))))
     table.append(("write_summary_md", timed(lambda: write_summary_md(summaries, out / "s.md"))))
     table.append(("plot_curves (success, spl)", timed(lambda: plot_curves(rows, out / "c.png"))))
     print(f"\nresult files, {len(rows)} rows (ratio = time / reference)")

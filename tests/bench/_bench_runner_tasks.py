@@ -63,3 +63,14 @@ def make_rows(spec: Spec) -> list[EpisodeRow]:
 
 def not_rows(spec: Spec) -> list[object]:
     return [{"method": spec.method}]
+
+
+class Unloadable:
+    """Pickles here, but unpickling it raises (as a task of a module the worker lacks)."""
+
+    def __reduce__(self):
+        return (_refuse, ())
+
+
+def _refuse():
+    raise ImportError("no module named 'elsewhere'")

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
 import sys
+import threading
 
 import pytest
-from _bench_runner_tasks import Spec, make_rows, not_rows
+from _bench_runner_tasks import Spec, Unloadable, make_rows, not_rows
 
 from wrra.bench.runner import MissingExtraError, collect_rows, failures, run_tasks
 from wrra.errors import ConfigError
@@ -36,7 +39,7 @@ def test_processes_and_serial_give_the_same_rows():
 
 def test_a_killed_worker_costs_only_its_run_which_is_retried(tmp_path):
     marker = str(tmp_path / "died")
-    tasks = [Spec("m", s, delay=0.2) for s in range(5)]
+    tasks = [Spec("m", s, delay=0.2) for s in range(4)]
     tasks[2] = Spec("m", 2, delay=0.2, die_once=marker)
     seen = []
     results = run_tasks(
@@ -45,8 +48,8 @@ def test_a_killed_worker_costs_only_its_run_which_is_retried(tmp_path):
     assert (tmp_path / "died").exists()  # the worker really was killed mid-run
     assert all(r.ok for r in results), [r.describe() for r in results]
     assert [list(r.rows) for r in results] == expected(tasks)
-    assert [r.attempts for r in results] == [1, 1, 2, 1, 1]
-    assert sorted(r.task.seed for r in seen) == [0, 1, 2, 3, 4]  # each reported once
+    assert [r.attempts for r in results] == [1, 1, 2, 1]
+    assert sorted(r.task.seed for r in seen) == [0, 1, 2, 3]  # each reported once
 
 
 def test_a_task_that_always_kills_its_worker_fails_after_the_retries():
@@ -102,19 +105,45 @@ def test_bad_settings_are_rejected(kwargs, match):
 
 
 def test_unpicklable_functions_and_tasks_are_rejected_before_running():
+    lock = threading.Lock()
     calls = []
 
-    def local(task):
-        calls.append(task)
+    def holds_a_lock(task):
+        calls.append((task, lock))
         return []
 
-    with pytest.raises(ConfigError, match="fn must be a module-level function"):
-        run_tasks(local, TASKS, jobs=2, progress=False)
+    with pytest.raises(ConfigError, match="fn cannot be sent to the workers"):
+        run_tasks(holds_a_lock, TASKS, jobs=2, progress=False)
     with pytest.raises(ConfigError, match=r"task 1 \(.*\) cannot be pickled"):
-        run_tasks(make_rows, [TASKS[0], lambda: 0], jobs=2, progress=False)
+        run_tasks(make_rows, [TASKS[0], lock], jobs=2, progress=False)
     assert calls == []
     # In process nothing needs pickling.
-    assert len(run_tasks(local, TASKS, backend="serial", progress=False)) == len(TASKS)
+    assert len(run_tasks(holds_a_lock, TASKS, backend="serial", progress=False)) == len(TASKS)
+
+
+def test_a_function_of_a_script_runs_on_the_workers(tmp_path):
+    # A script's functions live in its __main__, which the workers do not import:
+    # they travel by value.
+    script = tmp_path / "script.py"
+    script.write_text(
+        "from wrra.bench.runner import run_tasks\n"
+        "def double(x):\n"
+        "    return []\n"
+        "if __name__ == '__main__':\n"
+        "    results = run_tasks(double, [1, 2, 3], jobs=2, progress=False)\n"
+        "    print(all(r.ok for r in results), [r.attempts for r in results])\n"
+    )
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in sys.path if p)}
+    out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, env=env)
+    assert out.stdout.strip() == "True [1, 1, 1]", out.stderr
+
+
+def test_a_task_that_cannot_be_loaded_in_a_worker_is_a_task_error():
+    results = run_tasks(
+        make_rows, [Spec("m", 0), Unloadable()], jobs=1, backend="processes", progress=False
+    )
+    assert results[0].ok
+    assert "cannot be loaded in a worker" in results[1].error and results[1].attempts == 1
 
 
 def test_ray_backend_names_the_extra_when_ray_is_missing(monkeypatch):

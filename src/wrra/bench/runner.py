@@ -2,7 +2,8 @@
 
 A task is a picklable value (typically a frozen dataclass naming a method, a seed and
 houses) and ``fn(task)`` returns the task's :class:`~wrra.bench.schema.EpisodeRow`
-list. ``fn`` must be a module-level function so that worker processes can import it.
+list. ``fn`` and the tasks travel to worker processes by cloudpickle: a function of
+an importable module by name, one of a script's ``__main__`` by value.
 A task that raises is caught and reported in its :class:`TaskResult`; the other tasks
 still run, and results come back in task order whatever order they finished in.
 
@@ -30,6 +31,8 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from multiprocessing.connection import Connection, wait
 from typing import Any
+
+import cloudpickle
 
 from wrra.bench.schema import EpisodeRow
 from wrra.errors import ConfigError, WrraError
@@ -131,7 +134,7 @@ def run_tasks(
     """Run ``fn`` on every task and return one :class:`TaskResult` per task, in order.
 
     Args:
-        fn: a module-level function ``fn(task) -> list[EpisodeRow]``.
+        fn: a function ``fn(task) -> list[EpisodeRow]``.
         tasks: picklable task specifications.
         jobs: parallel workers (local cores); -1 for all cores.
         backend: ``"processes"`` (local worker processes, the default; ``"loky"`` is
@@ -149,6 +152,7 @@ def run_tasks(
     Raises:
         ConfigError: an unknown backend, a bad ``jobs`` or ``retries``, or an ``fn``
             or task that cannot be pickled to reach the workers (before any task runs).
+            A task that pickles but cannot be loaded in a worker is that task's error.
         MissingExtraError: ``backend="ray"`` without Ray installed.
     """
     if backend not in BACKENDS:
@@ -196,15 +200,14 @@ def run_tasks(
 
 def _check_picklable(fn: TaskFn, tasks: Sequence[Any]) -> None:
     try:
-        pickle.dumps(fn)
+        cloudpickle.dumps(fn)
     except Exception as exc:
         raise ConfigError(
-            f"run_tasks: fn must be a module-level function so workers can import it "
-            f"({type(exc).__name__}: {exc})"
+            f"run_tasks: fn cannot be sent to the workers ({type(exc).__name__}: {exc})"
         ) from None
     for i, task in enumerate(tasks):
         try:
-            pickle.dumps(task)
+            cloudpickle.dumps(task)
         except Exception as exc:
             raise ConfigError(
                 f"run_tasks: task {i} ({task!r}) cannot be pickled: {type(exc).__name__}: {exc}"
@@ -253,10 +256,16 @@ class _Worker:
         self.outcomes = Connection(from_child, writable=False)
         self.index: int | None = None
 
+    def send(self, index: int, fn: TaskFn, task: Any) -> None:
+        # cloudpickle sends functions of a script's __main__ by value, others by name.
+        payload = cloudpickle.dumps((fn, task))
+        self.jobs.send_bytes(pickle.dumps((index, payload)))
+        self.index = index
+
     def stop(self, kill: bool = False) -> None:
         if not kill:
             with contextlib.suppress(OSError):
-                self.jobs.send(None)
+                self.jobs.send_bytes(b"")
         try:
             self.process.wait(timeout=0 if kill else 5)
         except subprocess.TimeoutExpired:
@@ -286,8 +295,7 @@ def _run_processes(
                     workers.append(idle)
                 index = queue.pop()
                 attempts[index] += 1
-                idle.index = index
-                idle.jobs.send((fn, index, tasks[index]))
+                idle.send(index, fn, tasks[index])
             busy = {w.outcomes: w for w in workers if w.index is not None}
             for conn in wait(list(busy)):
                 worker = busy[conn]
