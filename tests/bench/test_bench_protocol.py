@@ -163,3 +163,17 @@ def test_protocol_rejects_unknown_methods_bad_counts_and_seen_targets():
         TransferProtocol(target_families=("kitchen",))
     with pytest.raises(ConfigError, match="sb3_source_multiplier"):
         TransferProtocol(sb3_source_multiplier=0)
+
+
+def test_target_runs_of_a_failed_source_are_reported_not_run(tmp_path: Path):
+    from wrra.bench.transfer import _skip
+
+    protocol = TransferProtocol(**{**TINY, "seeds": 2})
+    tasks = make_rounds(protocol, tmp_path, 1, source_steps={0: 5})
+    ok = {m: {0} for m in BASELINE_OF}
+    runnable, skipped = _skip(tasks, ok)
+    assert {(t.method, t.seed) for t in runnable if t.phase == "target"} == {
+        ("two-level-transfer", 0)
+    }
+    assert [r.task.seed for r in skipped] == [1]
+    assert skipped[0].error == "SourceFailed: no source run for seed 1"

@@ -141,16 +141,14 @@ def _source_steps(results: Sequence[TaskResult], method: str) -> dict[int, int]:
 
 
 def _skip(tasks: Sequence[RunTask], ok_seeds: Mapping[str, set[int]]) -> tuple[list, list]:
-    """Tasks whose source run succeeded, and failed results for the others."""
+    """The tasks that can run, and failed results for the target runs of a transfer
+    method whose seed has no source run (its source failed)."""
     runnable, skipped = [], []
     for t in tasks:
-        needs = t.method if t.phase == "target" and t.method in BASELINE_OF else None
-        if t.phase == "source" and t.method in SB3_TRANSFER_METHODS:
-            needs = None  # made only for seeds whose two-level source run succeeded
-        if needs is None or t.seed in ok_seeds.get(needs, set()):
-            runnable.append(t)
-        else:
+        if t.phase == "target" and t.method in BASELINE_OF and t.seed not in ok_seeds[t.method]:
             skipped.append(TaskResult(t, (), f"SourceFailed: no source run for seed {t.seed}"))
+        else:
+            runnable.append(t)
     return runnable, skipped
 
 
@@ -247,14 +245,12 @@ def run_transfer_benchmark(
     policies = out / "policies"
     reused: list[TaskResult] = []
     results = _run_round(make_rounds(protocol, policies, 0), out, resume, reused, **kw)
+    # SB3 source runs exist only for seeds whose two-level source run succeeded.
     steps = _source_steps(results, TRANSFER_METHOD)
-    ok = {TRANSFER_METHOD: set(steps)}
     for round_index in (1, 2):
-        tasks = make_rounds(protocol, policies, round_index, steps)
-        runnable, skipped = _skip(tasks, ok)
+        ok = {m: set(_source_steps(results, m)) for m in BASELINE_OF}
+        runnable, skipped = _skip(make_rounds(protocol, policies, round_index, steps), ok)
         results += _run_round(runnable, out, resume, reused, **kw) + skipped
-        for method in SB3_TRANSFER_METHODS:
-            ok[method] = set(_source_steps(results, method))
     reused_ids = {id(r) for r in reused}
     agent_seconds = sum(r.wall_time for r in results if id(r) not in reused_ids)
     t_write = time.perf_counter()
