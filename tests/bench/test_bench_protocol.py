@@ -20,7 +20,7 @@ from wrra.bench.protocol import (
     run_task,
 )
 from wrra.bench.runner import run_tasks
-from wrra.bench.transfer import run_transfer_benchmark
+from wrra.bench.transfer import _skip, run_transfer_benchmark
 from wrra.errors import ConfigError
 
 TINY = dict(
@@ -166,8 +166,6 @@ def test_protocol_rejects_unknown_methods_bad_counts_and_seen_targets():
 
 
 def test_target_runs_of_a_failed_source_are_reported_not_run(tmp_path: Path):
-    from wrra.bench.transfer import _skip
-
     protocol = TransferProtocol(**{**TINY, "seeds": 2})
     tasks = make_rounds(protocol, tmp_path, 1, source_steps={0: 5})
     ok = {m: {0} for m in BASELINE_OF}
