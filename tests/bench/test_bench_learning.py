@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from wrra.bench.learning import run_learning_benchmark, steps_to_criterion
-from wrra.bench.results import EpisodeRow
+from wrra.bench.schema import EpisodeRow
 
 
 def _rows(successes, behaviors):
