@@ -8,9 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from wrra.envs.actuation import plan_route
 from wrra.envs.config import WorldConfig
 from wrra.envs.geometry import point_box_distance
+from wrra.envs.hlc import Controller
 from wrra.envs.layout import Door, HouseLayout, HouseObject, Rect, Room, Start
 from wrra.envs.world import World
 from wrra.perception.detections import Outcome
@@ -36,18 +36,20 @@ def house(objects=(), start=(2.0, 2.0, math.pi), big=False) -> HouseLayout:
 
 def test_find_door_turns_until_a_door_not_ignored_is_seen():
     world = World(house(start=(2.0, 2.0, math.pi)))  # facing away from both doors
-    first = world.find_door()
+    robot = Controller(world)
+    first = robot.find_door()
     assert first.succeeded and 0 < first.ticks < world.config.find_door_max_ticks
     assert first.percept.door_ids
     d = first.percept.door_ids[0]
-    second = world.find_door(ignore=frozenset({d}))
+    second = robot.find_door(ignore=frozenset({d}))
     assert second.succeeded
     assert set(second.percept.door_ids) - {d}
 
 
 def test_find_door_fails_when_every_door_is_ignored():
     world = World(house(start=(2.0, 2.0, math.pi)))
-    result = world.find_door(ignore=frozenset({"d1", "d2"}))
+    robot = Controller(world)
+    result = robot.find_door(ignore=frozenset({"d1", "d2"}))
     assert result.outcome is Outcome.FAILED
     assert world.current_room() == "a"
     # Two full turns (the second from the room centre) at <= 1.5 rad/s take >= 8.4 s.
@@ -60,8 +62,9 @@ def test_explore_turns_a_full_turn_and_reports_what_it_saw():
         HouseObject("tv1", "Television", "a", (3.5, 0.4, 0.0), (0.6, 0.3)),
     )
     world = World(house(objs))
+    robot = Controller(world)
     start = world.pose.theta
-    result = world.explore()
+    result = robot.explore()
     assert result.succeeded
     assert {o.object_id for o in result.objects_seen} == {"sofa1", "tv1"}
     assert result.path_length == pytest.approx(0.0, abs=1e-9)  # 4 m room: turns in place
@@ -70,7 +73,8 @@ def test_explore_turns_a_full_turn_and_reports_what_it_saw():
 
 def test_explore_fails_in_an_empty_room_and_visits_the_centre_of_a_large_one():
     world = World(house(big=True, start=(1.0, 1.0, 0.0)))
-    result = world.explore()
+    robot = Controller(world)
+    result = robot.explore()
     assert result.outcome is Outcome.FAILED and result.objects_seen == ()
     assert math.hypot(world.pose.x - 3.0, world.pose.y - 3.0) < 0.15
     assert result.path_length == pytest.approx(math.hypot(2.0, 2.0), abs=0.1)
@@ -78,11 +82,12 @@ def test_explore_fails_in_an_empty_room_and_visits_the_centre_of_a_large_one():
 
 def test_go_to_door_needs_a_known_door_and_reaches_its_front():
     world = World(house(start=(2.0, 2.0, math.pi)))
-    unknown = world.go_to_door("d1")
+    robot = Controller(world)
+    unknown = robot.go_to_door("d1")
     assert unknown.outcome is Outcome.FAILED and unknown.ticks == 0
     assert "neither in view nor known" in unknown.message
-    world.find_door(ignore=frozenset({"d2"}))
-    went = world.go_to_door("d1")
+    robot.find_door(ignore=frozenset({"d2"}))
+    went = robot.go_to_door("d1")
     assert went.succeeded and went.percept.at_door == "d1"
     assert math.hypot(world.pose.x - 3.3, world.pose.y - 1.0) < world.config.at_door_distance_m
     # Facing the door: heading towards +x.
@@ -91,10 +96,11 @@ def test_go_to_door_needs_a_known_door_and_reaches_its_front():
 
 def test_pass_door_needs_the_robot_at_its_front():
     world = World(house(start=(2.0, 2.0, 0.0)))
-    assert world.pass_door("d1").outcome is Outcome.FAILED
-    assert world.pass_door("nope").outcome is Outcome.FAILED
-    world.go_to_door("d1")
-    result = world.pass_door("d1")
+    robot = Controller(world)
+    assert robot.pass_door("d1").outcome is Outcome.FAILED
+    assert robot.pass_door("nope").outcome is Outcome.FAILED
+    robot.go_to_door("d1")
+    result = robot.pass_door("d1")
     assert result.succeeded and world.current_room() == "b"
     assert world.pose.x == pytest.approx(4.9, abs=0.06)
     assert abs(world.pose.theta) < 0.1  # facing into b
@@ -102,7 +108,8 @@ def test_pass_door_needs_the_robot_at_its_front():
 
 def test_only_pass_door_changes_rooms():
     world = World(house(start=(2.0, 2.0, 0.0)))
-    for behave in (world.find_door, world.explore, lambda: world.go_to_door("d1")):
+    robot = Controller(world)
+    for behave in (robot.find_door, robot.explore, lambda: robot.go_to_door("d1")):
         behave()
         assert world.current_room() == "a"
 
@@ -110,10 +117,12 @@ def test_only_pass_door_changes_rooms():
 def test_a_blocked_straight_line_is_planned_around_the_furniture():
     table = HouseObject("table1", "Table", "a", (2.0, 1.0, 0.0), (0.8, 1.2))
     world = World(house([table], start=(0.8, 1.0, 0.0)))
-    route = plan_route(world, (3.3, 1.0))
-    assert len(route) >= 2 and route[-1] == (3.3, 1.0)
-    world.find_door(ignore=frozenset({"d2"}))
-    result = world.go_to_door("d1")
+    robot = Controller(world)
+    # The first scan shows the table: the costmap plans around it.
+    route = robot.place.plan((0.8, 1.0), (3.3, 1.0))
+    assert route is not None and len(route) >= 2 and route[-1] == (3.3, 1.0)
+    robot.find_door(ignore=frozenset({"d2"}))
+    result = robot.go_to_door("d1")
     assert result.succeeded
     path = np.asarray(world.trajectory)
     boxes = np.array([[2.0, 1.0, 0.4, 0.6, 0.0]])
@@ -126,7 +135,8 @@ def test_every_behavior_respects_its_own_bound():
         find_door_max_ticks=9, explore_max_ticks=11, go_to_door_max_ticks=13, pass_door_max_ticks=4
     )
     world = World(house(start=(2.0, 2.0, 0.0)), cfg)
-    assert world.find_door(ignore=frozenset({"d1", "d2"})).ticks == 9
-    assert world.explore().ticks == 11
-    r = world.go_to_door("d1")
+    robot = Controller(world)
+    assert robot.find_door(ignore=frozenset({"d1", "d2"})).ticks == 9
+    assert robot.explore().ticks == 11
+    r = robot.go_to_door("d1")
     assert r.outcome is Outcome.TIMED_OUT and r.ticks == 13

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from wrra.cli import main
+from wrra.envs.hlc import Controller
 from wrra.envs.layout import Door, HouseLayout, HouseObject, Rect, Room, Start
 from wrra.envs.render import MissingExtraError, render_world
 from wrra.envs.world import World
@@ -38,12 +39,13 @@ def test_rgb_array_has_the_requested_width_and_the_house_aspect():
 
 def test_image_shows_walls_objects_and_the_robot():
     world = World(small())
+    robot = Controller(world)
     image = render_world(world, width=400)
     assert _count(image, (0x33, 0x33, 0x33), 10) > 500  # walls
     assert _count(image, (0xC9, 0xA6, 0x6B), 10) > 200  # the sofa
     assert _count(image, (0x2B, 0x6C, 0xB0), 10) > 50  # the robot
     # After driving, the robot's pixels have moved and a trajectory is drawn.
-    world.go_to_door("d1")
+    robot.go_to_door("d1")
     moved = render_world(world, width=400)
     assert _count(moved, (0xE5, 0x3E, 0x3E), 60) > 10
     assert not np.array_equal(image, moved)

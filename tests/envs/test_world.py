@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from wrra.envs.config import WorldConfig
+from wrra.envs.hlc import Controller
 from wrra.envs.layout import Door, HouseLayout, HouseObject, Rect, Room, Start
 from wrra.envs.world import World
 from wrra.errors import ConfigError
@@ -73,14 +74,15 @@ def test_acceleration_is_bounded():
 
 def test_go_to_door_and_pass_it_report_the_crossing_and_split_objects():
     world = World(two_rooms(start=(2.0, 2.0, 0.0), objects=(SOFA, STOVE)))
-    found = world.find_door()
+    robot = Controller(world)
+    found = robot.find_door()
     assert found.succeeded and found.ticks == 0  # d1 is straight ahead
-    went = world.go_to_door("d1")
+    went = robot.go_to_door("d1")
     assert went.succeeded and went.percept.at_door == "d1"
     assert went.crossed_door is None and went.objects_seen_before_crossing == ()
     pose = world.pose
     assert math.hypot(pose.x - 3.3, pose.y - 2.0) <= 0.25
-    passed = world.pass_door("d1")
+    passed = robot.pass_door("d1")
     assert passed.succeeded and passed.crossed_door == "d1"
     assert world.current_room() == "b"
     assert world.pose.x == pytest.approx(4.9, abs=0.06)
@@ -91,7 +93,8 @@ def test_go_to_door_and_pass_it_report_the_crossing_and_split_objects():
 
 def test_counters_accumulate_over_behaviors():
     world = World(two_rooms(objects=(SOFA,)))
-    results = [world.explore(), world.go_to_door("d1"), world.pass_door("d1")]
+    robot = Controller(world)
+    results = [robot.explore(), robot.go_to_door("d1"), robot.pass_door("d1")]
     assert world.total_ticks == sum(r.ticks for r in results)
     assert world.sim_time == pytest.approx(world.total_ticks * world.config.dt_s)
     assert world.path_length == pytest.approx(sum(r.path_length for r in results))
@@ -100,7 +103,7 @@ def test_counters_accumulate_over_behaviors():
 
 def test_a_behavior_stops_at_its_tick_limit():
     cfg = WorldConfig(explore_max_ticks=7)
-    result = World(two_rooms(), cfg).explore()
+    result = Controller(World(two_rooms(), cfg)).explore()
     assert result.outcome is Outcome.TIMED_OUT
     assert result.ticks == 7
 
@@ -115,17 +118,20 @@ def test_same_seed_same_trajectory_with_noise():
     runs = []
     for _ in range(2):
         world = World(two_rooms(objects=(SOFA, STOVE)), cfg, rng=np.random.default_rng(5))
-        res = [world.explore(), world.find_door(), world.go_to_door("d1"), world.pass_door("d1")]
+        robot = Controller(world)
+        res = [robot.explore(), robot.find_door(), robot.go_to_door("d1"), robot.pass_door("d1")]
         runs.append((world.trajectory, [(r.outcome, r.ticks, r.objects_seen) for r in res]))
     assert runs[0] == runs[1]
 
 
 def test_pickled_world_continues_exactly():
     world = World(two_rooms(objects=(SOFA, STOVE)), rng=np.random.default_rng(3))
-    world.explore()
-    copy = pickle.loads(pickle.dumps(world))
-    a = [world.go_to_door("d1"), world.pass_door("d1"), world.explore()]
-    b = [copy.go_to_door("d1"), copy.pass_door("d1"), copy.explore()]
+    robot = Controller(world)
+    robot.explore()
+    copy_robot = pickle.loads(pickle.dumps(robot))
+    copy = copy_robot.robot
+    a = [robot.go_to_door("d1"), robot.pass_door("d1"), robot.explore()]
+    b = [copy_robot.go_to_door("d1"), copy_robot.pass_door("d1"), copy_robot.explore()]
     assert world.trajectory == copy.trajectory
     assert [(r.outcome, r.ticks, r.path_length, r.objects_seen) for r in a] == [
         (r.outcome, r.ticks, r.path_length, r.objects_seen) for r in b

@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 
 from wrra.envs.config import WorldConfig
 from wrra.envs.generator import generate_layout
+from wrra.envs.hlc import Controller
 from wrra.envs.world import World
 from wrra.perception.detections import Outcome
 
@@ -31,21 +32,22 @@ def _layout(seed: int):
 def _run(layout, choices: list[tuple[str, int]], seed: int, config: WorldConfig):
     """Run behaviors chosen by ``choices`` (name, index into the room's doors)."""
     world = World(layout, config, rng=np.random.default_rng(seed))
+    robot = Controller(world)
     results = []
     for name, k in choices:
         doors = sorted(d.id for d in layout.doors if world.current_room() in d.rooms)
         door = doors[k % len(doors)]
         if name == "find_door":
-            results.append((name, world.find_door(ignore=frozenset(doors[: k % len(doors)]))))
+            results.append((name, robot.find_door(ignore=frozenset(doors[: k % len(doors)]))))
         elif name == "explore":
-            results.append((name, world.explore()))
+            results.append((name, robot.explore()))
         elif name == "cross":  # look for the door, go to it and pass it
             others = frozenset(doors) - {door}
-            results.append(("find_door", world.find_door(ignore=others)))
-            results.append(("go_to_door", world.go_to_door(door)))
-            results.append(("pass_door", world.pass_door(door)))
+            results.append(("find_door", robot.find_door(ignore=others)))
+            results.append(("go_to_door", robot.go_to_door(door)))
+            results.append(("pass_door", robot.pass_door(door)))
         else:
-            results.append((name, getattr(world, name)(door)))
+            results.append((name, getattr(robot, name)(door)))
     return world, results
 
 

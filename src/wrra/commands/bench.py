@@ -37,6 +37,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     kb.add_argument("--json", action="store_true")
     world = sub.add_parser("world", help="world: tick and behavior cost against pymunk")
     world.add_argument("--json", action="store_true")
+    world.add_argument(
+        "--vector-steps", type=int, default=200, help="env steps for the AsyncVectorEnv rows"
+    )
     sarsa = sub.add_parser("sarsa", help="SARSA step cost against a plain reference")
     sarsa.add_argument("--steps", type=int, default=20000)
 
@@ -116,7 +119,7 @@ def run(args: argparse.Namespace) -> int:
     if name == "world":
         from wrra.envs.bench import run_world_benchmark
 
-        rows = run_world_benchmark()
+        rows = run_world_benchmark(vector_steps=args.vector_steps)
         print(json.dumps(rows, indent=2) if args.json else _table(rows))
         return 0
     from wrra.relational.bench import sarsa_step_cost

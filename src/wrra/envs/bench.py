@@ -1,14 +1,17 @@
 """Speed of the world, measured as ratios against a bare pymunk step of the same space.
 
-Three figures from one run (``benchmarks/bench_world.py`` prints them):
+Figures from one run (``wrra bench world`` and ``benchmarks/bench_world.py`` print
+them):
 
-* the reference: one bare ``space.step`` of the world's own space (walls, furniture
-  and the robot with its velocity function), nothing else;
-* one world tick with every sensor at its configured rate, replaying the velocity
-  commands of the behavior cycle below (turning in place and driving);
+* the reference: one bare ``space.step`` of the world's own space (walls, furniture,
+  the robot and its drive joints), nothing else;
+* one world tick without sensors and one with every sensor at its configured rate,
+  replaying the velocity commands of the behavior cycle below;
 * whole behaviors on a preset: an oracle-like cycle of ``find_door``,
   ``go_to_door``, ``pass_door`` and ``explore`` through the house, reset to the start
-  whenever the route ends.
+  whenever the route ends; its ratio is to the bare steps of the ticks it ran;
+* optionally, env steps per second of ``gymnasium.vector.AsyncVectorEnv`` with two
+  workers against one env in this process.
 """
 
 from __future__ import annotations
@@ -38,15 +41,82 @@ def _time_per_call(fn: Any, calls: int, repeats: int) -> float:
 
 def _behavior_cycle(world: Any, layout: HouseLayout, route: tuple[str, ...]) -> list[Any]:
     """One pass along ``route``: per door find it, go to it, pass it, explore."""
+    from wrra.envs.hlc import Controller
+
+    robot = Controller(world)
     results = []
     for door in route:
         room = world.current_room()
         others = frozenset(d.id for d in layout.doors if room in d.rooms and d.id != door)
-        results.append(world.find_door(ignore=others))
-        results.append(world.go_to_door(door))
-        results.append(world.pass_door(door))
-        results.append(world.explore())
+        results.append(robot.find_door(ignore=others))
+        results.append(robot.go_to_door(door))
+        results.append(robot.pass_door(door))
+        results.append(robot.explore())
     return results
+
+
+def _no_sensors(config: WorldConfig) -> WorldConfig:
+    """``config`` with every sensor so slow that none reads during a benchmark."""
+    slow = 1e-9
+    return config.replace(
+        object_camera_rate_hz=slow,
+        door_camera_rate_hz=slow,
+        laser_rate_hz=slow,
+        odometer_rate_hz=slow,
+    )
+
+
+def _replay_ticks(snapshot: bytes, commands: list[tuple[float, float]], repeats: int) -> float:
+    """Best-of-``repeats`` seconds per tick replaying ``commands`` on a pickled world."""
+    best = float("inf")
+    for _ in range(repeats):
+        replay = pickle.loads(snapshot)
+        step = replay.tick
+        t0 = time.perf_counter()
+        for v, w in commands:
+            step(v, w)
+        best = min(best, (time.perf_counter() - t0) / len(commands))
+    return best
+
+
+def _vector_rows(env_id: str, steps: int, seed: int) -> list[dict[str, Any]]:
+    """Env steps per second: one env here, and AsyncVectorEnv with two workers."""
+    import gymnasium
+
+    import wrra  # noqa: F401  (registers the ids)
+    from wrra.relational.wrappers import FlatFeatures
+
+    def make() -> gymnasium.Env:
+        return FlatFeatures(gymnasium.make(env_id))
+
+    rng = np.random.default_rng(seed)
+
+    def choose(mask: np.ndarray) -> int:
+        return int(rng.choice(np.flatnonzero(mask))) if mask.any() else 0
+
+    env = make()
+    _, info = env.reset(seed=seed)
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        _, _, term, trunc, info = env.step(choose(info["action_mask"]))
+        if term or trunc:
+            _, info = env.reset()
+    one = steps / (time.perf_counter() - t0)
+    env.close()
+    vec = gymnasium.vector.AsyncVectorEnv([make, make])
+    try:
+        _, infos = vec.reset(seed=seed)
+        vec.step(np.array([choose(m) for m in infos["action_mask"]]))  # workers warm
+        t0 = time.perf_counter()
+        for _ in range(steps // 2):
+            _, _, _, _, infos = vec.step(np.array([choose(m) for m in infos["action_mask"]]))
+        two = 2 * (steps // 2) / (time.perf_counter() - t0)
+    finally:
+        vec.close()
+    return [
+        {"case": f"{env_id} env steps/s, one env", "steps_per_s": one, "ratio": 1.0},
+        {"case": "AsyncVectorEnv, 2 workers", "steps_per_s": two, "ratio": two / one},
+    ]
 
 
 def run_world_benchmark(
@@ -57,6 +127,7 @@ def run_world_benchmark(
     behaviors: int = 400,
     repeats: int = 3,
     seed: int = 0,
+    vector_steps: int = 0,
 ) -> list[dict[str, Any]]:
     """Measure a bare pymunk step, a world tick and whole behaviors in one run.
 
@@ -67,10 +138,13 @@ def run_world_benchmark(
         behaviors: Behaviors run for the behavior rate (at least).
         repeats: Timing repeats; the best one is kept.
         seed: Seed of the world's generator.
+        vector_steps: Env steps timed for the AsyncVectorEnv rows (none when 0).
 
     Returns:
-        Rows with ``case``, ``us_per_call``, ``ratio`` (to the bare step) and, for
-        behaviors, ``behaviors_per_s``, ``ticks_per_behavior`` and ``outcomes``.
+        Rows with ``case``, ``us_per_call``, ``ratio`` (to the bare step; for
+        behaviors to the bare steps of their ticks) and, for behaviors,
+        ``behaviors_per_s``, ``ticks_per_behavior`` and ``outcomes``; then the
+        vector rows with ``steps_per_s`` and ``ratio`` (to one env).
     """
     from wrra.envs.oracle import oracle_route
     from wrra.envs.presets import load_preset
@@ -81,13 +155,14 @@ def run_world_benchmark(
 
     # Reference: a bare step of the same space, the robot turning in place.
     ref_world = World(layout, cfg, rng=np.random.default_rng(seed))
-    ref_world._drive.w = cfg.max_angular_speed_radps
+    for _ in range(10):
+        ref_world.tick(0.0, cfg.max_angular_speed_radps)
     space, h = ref_world.space, cfg.dt_s / cfg.substeps
     bare = _time_per_call(lambda: space.step(h), ticks, repeats)
 
     route = oracle_route(layout).doors
-    start = World(layout, cfg, rng=np.random.default_rng(seed))
-    snapshot = pickle.dumps(start)
+    snapshot = pickle.dumps(World(layout, cfg, rng=np.random.default_rng(seed)))
+    quiet = pickle.dumps(World(layout, _no_sensors(cfg), rng=np.random.default_rng(seed)))
 
     # World ticks: replay the velocity commands of a behavior cycle (turning in place
     # and driving, in the proportions the behaviors use), timing only the ticks.
@@ -96,15 +171,8 @@ def run_world_benchmark(
     record = recorder.tick
     recorder.tick = lambda v, w: (commands.append((v, w)), record(v, w))[1]  # type: ignore[method-assign]
     _behavior_cycle(recorder, layout, route)
-    best_tick = float("inf")
-    for _ in range(repeats):
-        replay = pickle.loads(snapshot)
-        step = replay.tick
-        t0 = time.perf_counter()
-        for v, w in commands:
-            step(v, w)
-        best_tick = min(best_tick, (time.perf_counter() - t0) / len(commands))
-    tick = best_tick
+    tick = _replay_ticks(snapshot, commands, repeats)
+    tick_quiet = _replay_ticks(quiet, commands, repeats)
     _behavior_cycle(pickle.loads(snapshot), layout, route)  # warm the planner caches
     best_rate, ticks_per, outcomes = 0.0, 0.0, {}
     for _ in range(repeats):
@@ -124,17 +192,24 @@ def run_world_benchmark(
     rows = [
         {"case": "bare space.step", "us_per_call": bare * 1e6, "ratio": 1.0},
         {
+            "case": f"world tick ({cfg.substeps} substep, no sensors)",
+            "us_per_call": tick_quiet * 1e6,
+            "ratio": tick_quiet / bare,
+        },
+        {
             "case": f"world tick ({cfg.substeps} substep, sensors at rates)",
             "us_per_call": tick * 1e6,
             "ratio": tick / bare,
         },
         {
-            "case": f"behavior on {layout.name!r}",
+            "case": f"behavior on {layout.name!r} (ratio to its ticks' bare steps)",
             "us_per_call": 1e6 / best_rate,
-            "ratio": (1.0 / best_rate) / bare,
+            "ratio": (1.0 / best_rate) / (bare * ticks_per * cfg.substeps),
             "behaviors_per_s": best_rate,
             "ticks_per_behavior": ticks_per,
             "outcomes": outcomes,
         },
     ]
+    if vector_steps:
+        rows += _vector_rows("wrra/PaperHouse-v0", vector_steps, seed)
     return rows

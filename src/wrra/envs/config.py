@@ -3,17 +3,18 @@
 Time step choice: the control tick is ``dt_s = 0.05`` s (20 Hz) with one physics
 sub-step. At the robot's top speed (0.6 m/s) the disc moves 3 cm per step, a tenth of
 the 0.30 m between its centre and a wall's centre line on contact, so contacts are
-found long before the body could cross a 0.10 m wall; the drive goes through a pymunk
-velocity function, so the contact solver corrects every commanded velocity before
-positions are integrated. The cameras run at 10/3 Hz (every 6th tick): turning at
-1.5 rad/s moves the view 0.45 rad per frame, so every direction stays in the
-cameras' 70° (1.22 rad) and 90° fields of view for at least two frames. The laser
-runs at 5/3 Hz (every 12th tick, with every other camera frame): the LLC subtracts
-the distance driven since the last scan from the free distance it measured, and the
-HLC's plans already keep clear of walls and furniture, so the scan only guards
-against what the plan did not foresee. These
-rates keep a tick within 8 bare pymunk steps and whole behaviors above 300 per second
-(see ``benchmarks/bench_world.py``).
+found long before the body could cross a 0.10 m wall. The drive is a kinematic
+control body pulling the robot through a pivot joint and a gear joint of bounded
+force and torque (pymunk's way for top-down vehicles), so the contact solver weighs
+every commanded velocity against the walls before positions are integrated.
+
+The cameras run at 10/3 Hz (every 6th tick): turning at 1.5 rad/s moves the view
+0.45 rad per frame, so every direction stays in the cameras' 70° (1.22 rad) and 90°
+fields of view for at least two frames. The laser runs at 5/3 Hz (every 12th tick,
+with every other camera frame): the LLC subtracts the distance driven since the last
+scan from the free distance it measured, and the HLC's plans already keep clear of
+what the laser saw, so the scan only guards against what the plan did not foresee.
+See ``wrra bench world`` for what a tick and a behavior cost against a bare step.
 """
 
 from __future__ import annotations
@@ -69,6 +70,12 @@ class WorldConfig:
     """Largest change of forward speed in m/s²."""
     max_angular_accel_radps2: float = 4.0
     """Largest change of turning rate in rad/s²."""
+    drive_max_force_n: float = 400.0
+    """Largest force in newtons the drive exerts to reach the commanded velocity (the
+    pivot joint from the kinematic control body): what the robot pushes obstacles with."""
+    drive_max_torque_nm: float = 50.0
+    """Largest torque in newton metres the drive exerts to reach the turning rate (the
+    gear joint from the control body)."""
 
     # -- house ---------------------------------------------------------------
     wall_thickness_m: float = 0.10
@@ -108,8 +115,9 @@ class WorldConfig:
     """Largest range in metres the laser reports (beams that hit nothing read this)."""
     laser_rate_hz: float = 5.0 / 3.0
     """Laser scans per simulated second (rounded to whole ticks)."""
-    odometer_rate_hz: float = 10.0
-    """Odometer readings per simulated second (rounded to whole ticks)."""
+    odometer_rate_hz: float = 20.0
+    """Odometer readings per simulated second (rounded to whole ticks); the wheel
+    encoders are read every control tick, so the pose estimate is never a tick old."""
 
     # -- noise (all zero / perfect by default) --------------------------------
     detection_probability: float = 1.0
@@ -153,7 +161,12 @@ class WorldConfig:
     slow_distance_m: float = 0.6
     """The LLC slows down linearly from this free distance (metres) ahead."""
     stuck_s: float = 2.0
-    """A drive fails after this many seconds without 2 cm of progress."""
+    """A drive stalls after this many seconds without 2 cm of progress."""
+    recovery_attempts: int = 3
+    """Recoveries (back off, rotate in place, replan) a stalled drive tries before the
+    behavior fails as ``blocked``."""
+    recovery_back_off_m: float = 0.2
+    """How far in metres the robot backs off when a drive stalls."""
     find_door_max_ticks: int = 1200
     """Tick limit of findDoor()."""
     go_to_door_max_ticks: int = 800
@@ -245,6 +258,8 @@ _RULES: dict[str, str] = {
     "max_angular_speed_radps": _POSITIVE,
     "max_linear_accel_mps2": _POSITIVE,
     "max_angular_accel_radps2": _POSITIVE,
+    "drive_max_force_n": _POSITIVE,
+    "drive_max_torque_nm": _POSITIVE,
     "wall_thickness_m": _POSITIVE,
     "object_camera_fov_rad": _ANGLE,
     "object_camera_range_m": _POSITIVE,
@@ -275,6 +290,8 @@ _RULES: dict[str, str] = {
     "stop_distance_m": _NONNEG,
     "slow_distance_m": _POSITIVE,
     "stuck_s": _POSITIVE,
+    "recovery_attempts": _NONNEG,
+    "recovery_back_off_m": _NONNEG,
     "find_door_max_ticks": ">= 1",
     "go_to_door_max_ticks": ">= 1",
     "pass_door_max_ticks": ">= 1",

@@ -168,6 +168,7 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
         self.action_space = BehaviorSpace(max_doors=n_doors, max_places=2 * n_doors)
         self.layout: HouseLayout | None = None
         self.world = None
+        self.controller = None
         self.perception = None
         self._situation = Situation()
         self._n_behaviors = 0
@@ -246,6 +247,7 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
             "layout": self.layout.name,
             "success": bool(p.is_terminal and true_class == self.layout.target),
             "outcome": None if result is None else result.outcome.value,
+            "failure": None if result is None else result.failure,
             "invalid_behavior": invalid,
             "ticks": 0 if result is None else result.ticks,
             "seconds": 0.0 if result is None else result.seconds,
@@ -266,7 +268,9 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
             raise ValueError(
                 f"HouseEnv.reset: unknown option(s) {unknown}; expected {sorted(_RESET_OPTIONS)}"
             )
+        from wrra.envs.hlc import Controller
         from wrra.envs.oracle import oracle_route
+        from wrra.envs.robot import OdometerPose
         from wrra.envs.world import World
         from wrra.kb import OmicsKB
         from wrra.perception import SituationInference
@@ -276,6 +280,8 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
         self.layout = layout
         world_seed = int(self.np_random.integers(2**63 - 1))
         self.world = World(layout, self.world_config, rng=np.random.default_rng(world_seed))
+        # The behaviors steer by this pose source (the odometer here).
+        self.controller = Controller(self.world, OdometerPose(self.world))
         self.perception = SituationInference(OmicsKB.load(), target=layout.target)
         self._situation = self.perception.reset(self.world.sense())
         self._n_behaviors = 0
@@ -318,12 +324,12 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
         if name == "findDoor":
             # Look for a door that is not in view now, so that repeated findDoor()
             # cycles through the room's doors (known ones included).
-            return self.world.find_door(ignore=frozenset(self.perception.doors_seen))
+            return self.controller.find_door(ignore=frozenset(self.perception.doors_seen))
         if name == "goToDoor":
-            return self.world.go_to_door(behavior.args[0])
+            return self.controller.go_to_door(behavior.args[0])
         if name == "goToNextPlace":
-            return self.world.pass_door(self.perception.door_to(behavior.args[0]))
-        return self.world.explore()
+            return self.controller.pass_door(self.perception.door_to(behavior.args[0]))
+        return self.controller.explore()
 
     def render(self):
         if self.render_mode is None:

@@ -1,16 +1,21 @@
 """The simulated house: a pymunk space of walls, furniture and a wheeled robot.
 
-The robot is a dynamic disc driven as a unicycle: each tick the low-level controller
-asks for a forward speed and a turning rate, the world bounds them (speed and
-acceleration limits) and a pymunk velocity function applies them inside the step, so
-the contact solver corrects the velocity before positions are integrated and the disc
-cannot be pushed through a wall. Walls are static segments (radius = half the wall
-thickness) with door gaps cut out; furniture are static boxes.
+The robot is a dynamic disc driven as a unicycle the way pymunk drives top-down
+vehicles: a kinematic control body moves at the commanded forward speed and turning
+rate, and pulls the robot through a :class:`pymunk.PivotJoint` and a
+:class:`pymunk.GearJoint` whose force and torque are bounded
+(``drive_max_force_n``, ``drive_max_torque_nm``). The contact solver weighs the pull
+against the walls inside each step, so the disc cannot be pushed through a wall, and
+no Python code runs per physics step. Walls are static segments (radius = half the
+wall thickness) with door gaps cut out; furniture are static boxes.
 
 Sensors run at their configured rates (every few ticks), computed with numpy against
-the cached static geometry (:mod:`wrra.envs.sensors`). Behaviors are run by the
-high- and low-level controllers of :mod:`wrra.envs.actuation`.
+the cached static geometry (:mod:`wrra.envs.sensors`). The world is the robot's body:
+its public sensor readings, velocity command and :meth:`World.tick` form the
+:class:`~wrra.envs.robot.Robot` interface that the behaviors of
+:mod:`wrra.envs.hlc` use; it runs no behavior itself.
 
+>>> from wrra.envs.hlc import Controller
 >>> from wrra.envs.layout import Door, HouseLayout, HouseObject, Rect, Room, Start
 >>> layout = HouseLayout(
 ...     "two", (Room("a", "LivingRoom", Rect(0, 0, 4, 4)), Room("b", "Kitchen", Rect(4, 0, 8, 4))),
@@ -18,27 +23,28 @@ high- and low-level controllers of :mod:`wrra.envs.actuation`.
 ...     (HouseObject("sofa1", "Sofa", "a", (1.0, 3.3, 0.0), (1.6, 0.7)),),
 ...     Start("a", (2.0, 2.0, 0.0)), "Kitchen")
 >>> world = World(layout)
->>> world.go_to_door("d1").outcome.value
+>>> robot = Controller(world)
+>>> robot.go_to_door("d1").outcome.value
 'succeeded'
->>> world.pass_door("d1").crossed_door, world.current_room()
+>>> robot.pass_door("d1").crossed_door, world.current_room()
 ('d1', 'b')
 """
 
 from __future__ import annotations
 
 import math
+from array import array
 from typing import Any
 
 import numpy as np
 
-from wrra.envs import actuation
+from wrra.angles import wrap_angle
 from wrra.envs.config import WorldConfig
 from wrra.envs.geometry import StaticGeometry, static_geometry
 from wrra.envs.layout import HouseLayout
 from wrra.envs.sensors import SensorSuite
 from wrra.errors import WrraError
 from wrra.perception.detections import (
-    BehaviorResult,
     DoorDetection,
     ObjectDetection,
     Percept,
@@ -47,51 +53,9 @@ from wrra.perception.detections import (
 
 __all__ = ["World"]
 
-_TWO_PI = 2.0 * math.pi
-
-
-class _Drive:
-    """The robot's pymunk velocity function: applies the current unicycle command.
-
-    A module-level class (not a closure) so that the space pickles with it.
-    """
-
-    __slots__ = ("v", "w")
-
-    def __init__(self) -> None:
-        self.v = 0.0
-        self.w = 0.0
-
-    def __call__(self, body: Any, gravity: Any, damping: float, dt: float) -> None:
-        a = body.angle
-        body.velocity = (self.v * math.cos(a), self.v * math.sin(a))
-        body.angular_velocity = self.w
-
-    def __getstate__(self) -> tuple[float, float]:
-        return (self.v, self.w)
-
-    def __setstate__(self, state: tuple[float, float]) -> None:
-        self.v, self.w = state
-
-
-class _Contacts:
-    """Counts the robot's contacts through pymunk's begin/separate callbacks."""
-
-    def __init__(self) -> None:
-        self.touching = 0
-        self.events = 0
-
-    def begin(self, arbiter: Any, space: Any, data: Any) -> None:
-        self.touching += 1
-        self.events += 1
-
-    def separate(self, arbiter: Any, space: Any, data: Any) -> None:
-        self.touching -= 1
-        self.events += 1
-
 
 class World:
-    """A robot in a house: physics, sensors and the four behaviors.
+    """A robot in a house: physics and sensors (the :class:`~wrra.envs.robot.Robot`).
 
     Args:
         layout: The house (walls, doors, furniture, start pose).
@@ -121,42 +85,32 @@ class World:
         self.layout = layout
         self.config = config
         self.rng = rng if rng is not None else np.random.default_rng(0)
-        self._attach()
         x, y, th = (float(v) for v in layout.start.pose)
-        self._space, self._body, self._drive, self._contacts = self._build_space(
-            (x, y, th, 0.0, 0.0)
-        )
-        # Pickling rebuilds the space from the last tick without contacts (``_clean``:
-        # x, y, angle, v, w) and replays the drive commands since (``_log``): pymunk's
-        # cached contacts cannot be restored exactly, a contact-free state can.
-        self._clean = (x, y, th, 0.0, 0.0)
-        self._log: list[tuple[float, float]] = []
-        self._dirty_until = -1
-        self._events_seen = 0
+        # Pickling rebuilds the space at the start pose and replays every tick's drive
+        # command: pymunk's cached contacts and joint impulses cannot be restored
+        # exactly, a replay reproduces them.
+        self._log_v = array("d")
+        self._log_w = array("d")
+        self._v = 0.0
+        self._w = 0.0
+        self._attach()
         self.total_ticks = 0
         self.path_length = 0.0
         self.trajectory: list[tuple[float, float]] = [(float(x), float(y))]
         self._set_room(self._geo.room_at(x, y, layout.start.room) or layout.start.room)
         self._false_ids = [0]
-        self._known_doors: dict[str, tuple[float, float]] = {}
-        # Set once this room has been searched for doors from its look points.
-        self._doors_surveyed = False
         self._objects: tuple[ObjectDetection, ...] = ()
         self._doors: tuple[DoorDetection, ...] = ()
         self._laser = np.full(config.laser_beams, config.laser_range_m)
-        self._front_free = config.laser_range_m
-        self._front_free_at = 0.0
-        self._odom = Pose(float(x), float(y), _wrap(layout.start.pose[2]))
-        # Per-behavior bookkeeping (None outside a behavior).
-        self._seen: dict[str, ObjectDetection] | None = None
-        self._seen_before: dict[str, ObjectDetection] | None = None
-        self._crossed: str | None = None
+        self._laser.flags.writeable = False
+        self._scans = 0
+        self._odom = Pose(x, y, wrap_angle(th))
         self._read(laser=True, objects=True, doors=True)
 
     # -- construction and pickling ---------------------------------------------------
 
     def _attach(self) -> None:
-        """Bind the cached static geometry and the derived constants."""
+        """Bind the cached static geometry, the derived constants and a new space."""
         c = self.config
         max_range = max(c.object_camera_range_m, c.door_camera_range_m, c.laser_range_m)
         self._geo: StaticGeometry = static_geometry(self.layout, c.wall_thickness_m, max_range)
@@ -167,14 +121,15 @@ class World:
         self._p_odom = c.period_ticks(c.odometer_rate_hz)
         self._h = c.dt_s / c.substeps
         self._substeps = c.substeps
-        # Cached contacts outlive a separation by the space's persistence (3 steps).
-        self._persist_ticks = math.ceil(5 / c.substeps)
         self._dv = c.max_linear_accel_mps2 * c.dt_s
         self._dw = c.max_angular_accel_radps2 * c.dt_s
+        self._vmax = c.max_linear_speed_mps
+        self._wmax = c.max_angular_speed_radps
         self._window = None
         t = getattr(self, "total_ticks", 0)
         periods = (self._p_laser, self._p_obj, self._p_door, self._p_odom)
         self._next_frame = min((t // p + 1) * p for p in periods)
+        self._space, self._body, self._control = self._build_space()
         if hasattr(self, "_room"):
             self._set_room(self._room)
 
@@ -191,10 +146,8 @@ class World:
         except (ImportError, OSError, WrraError):  # no usable knowledge base here
             return tuple(sorted({o.object_class for o in self.layout.objects}))
 
-    def _build_space(
-        self, state: tuple[float, float, float, float, float]
-    ) -> tuple[Any, Any, _Drive, _Contacts]:
-        """A new space with the robot at rest-free ``state = (x, y, angle, v, w)``."""
+    def _build_space(self) -> tuple[Any, Any, Any]:
+        """A new space with the robot at rest at the start pose."""
         import pymunk
 
         c = self.config
@@ -216,24 +169,26 @@ class World:
             poly.elasticity = 0.0
             shapes.append(poly)
         space.add(*shapes)
-        # An infinite moment: contacts never turn the base, only the drive does.
-        body = pymunk.Body(c.robot_mass_kg, float("inf"))
-        x, y, th, v, w = state
+        x, y, th = (float(v) for v in self.layout.start.pose)
+        r = c.robot_radius_m
+        body = pymunk.Body(c.robot_mass_kg, pymunk.moment_for_circle(c.robot_mass_kg, 0.0, r))
         body.position = (x, y)
         body.angle = th
-        # After a contact-free step the velocity function's output is the velocity.
-        body.velocity = (v * math.cos(th), v * math.sin(th))
-        body.angular_velocity = w
-        disc = pymunk.Circle(body, c.robot_radius_m)
-        disc.friction = 0.0
+        disc = pymunk.Circle(body, r)
+        disc.friction = 0.0  # contacts push the disc, never turn it
         disc.elasticity = 0.0
-        drive = _Drive()
-        drive.v, drive.w = v, w
-        body.velocity_func = drive
-        space.add(body, disc)
-        contacts = _Contacts()
-        space.on_collision(None, None, begin=contacts.begin, separate=contacts.separate)
-        return space, body, drive, contacts
+        control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        control.position = (x, y)
+        control.angle = th
+        # Velocity motors (no position correction): max_bias 0.
+        pivot = pymunk.PivotJoint(control, body, (0.0, 0.0), (0.0, 0.0))
+        pivot.max_bias = 0.0
+        pivot.max_force = c.drive_max_force_n
+        gear = pymunk.GearJoint(control, body, 0.0, 1.0)
+        gear.max_bias = 0.0
+        gear.max_force = c.drive_max_torque_nm
+        space.add(body, disc, control, pivot, gear)
+        return space, body, control
 
     def __getstate__(self) -> dict[str, Any]:
         return {k: v for k, v in self.__dict__.items() if k not in _DERIVED}
@@ -241,21 +196,138 @@ class World:
     def __setstate__(self, state: dict[str, Any]) -> None:
         self.__dict__.update(state)
         self._attach()
-        self._space, self._body, self._drive, self._contacts = self._build_space(self._clean)
-        step, h, drive = self._space.step, self._h, self._drive
-        for v, w in self._log:
-            drive.v, drive.w = v, w
-            for _ in range(self.config.substeps):
+        body, control, step, h, n = (
+            self._body,
+            self._control,
+            self._space.step,
+            self._h,
+            self._substeps,
+        )
+        for v, w in zip(self._log_v, self._log_w, strict=True):
+            a = body.angle
+            control.velocity = (v * math.cos(a), v * math.sin(a))
+            control.angular_velocity = w
+            for _ in range(n):
                 step(h)
-        self._events_seen = self._contacts.events
 
-    # -- state ---------------------------------------------------------------------
+    # -- the robot interface ---------------------------------------------------------
+
+    @property
+    def odometer(self) -> Pose:
+        """The latest odometer reading."""
+        return self._odom
+
+    @property
+    def laser(self) -> np.ndarray:
+        """The latest laser scan, one range in metres per beam (read only)."""
+        return self._laser
+
+    @property
+    def laser_angles(self) -> np.ndarray:
+        """Each laser beam's bearing in radians relative to the heading."""
+        return self._sensors.laser_angles
+
+    @property
+    def laser_scans(self) -> int:
+        """Laser scans taken since construction."""
+        return self._scans
+
+    @property
+    def objects(self) -> tuple[ObjectDetection, ...]:
+        """The object cameras' latest detections."""
+        return self._objects
+
+    @property
+    def doors(self) -> tuple[DoorDetection, ...]:
+        """The door camera's latest detections."""
+        return self._doors
+
+    @property
+    def velocity(self) -> tuple[float, float]:
+        """The commanded forward speed (m/s) and turning rate (rad/s), within limits."""
+        return (self._v, self._w)
+
+    def at_door(self) -> str | None:
+        """The door marker the robot stands in front of and faces, if any."""
+        c = self.config
+        x, y = self._body.position
+        th = self._body.angle
+        best, best_d = None, math.inf
+        for did in self._geo.room_doors.get(self._room, ()):
+            dg = self._geo.doors[did]
+            fx, fy = dg.front(self._room, c.door_front_m)
+            dist = math.hypot(fx - x, fy - y)
+            if dist > c.at_door_distance_m or dist >= best_d:
+                continue
+            face = math.atan2(dg.center[1] - y, dg.center[0] - x)
+            if abs(wrap_angle(face - th)) <= c.at_door_heading_rad:
+                best, best_d = did, dist
+        return best
+
+    def sense(self) -> Percept:
+        """Read every sensor now."""
+        self._read(laser=True, objects=True, doors=True)
+        x, y = self._body.position
+        self._odom = self._sensors.odometer(float(x), float(y), self._body.angle, self.rng)
+        return self.percept()
+
+    def percept(self) -> Percept:
+        """The latest reading of every sensor, without reading them again."""
+        return Percept(self._objects, self._doors, self._odom, self.at_door(), self._laser.copy())
+
+    def tick(self, v: float, w: float) -> bool:
+        """Advance one control tick commanding forward speed ``v`` and turning rate ``w``.
+
+        The command is clipped to the speed limits and approached within the
+        acceleration limits. Sensors due at the new tick are read.
+
+        Returns:
+            True when a camera or the laser produced a new frame.
+        """
+        vmax, wmax, dvm, dwm = self._vmax, self._wmax, self._dv, self._dw
+        v = vmax if v > vmax else -vmax if v < -vmax else v
+        w = wmax if w > wmax else -wmax if w < -wmax else w
+        dv, dw = v - self._v, w - self._w
+        v = self._v = self._v + (dvm if dv > dvm else -dvm if dv < -dvm else dv)
+        w = self._w = self._w + (dwm if dw > dwm else -dwm if dw < -dwm else dw)
+        self._log_v.append(v)
+        self._log_w.append(w)
+        body, control = self._body, self._control
+        a = body.angle
+        control.velocity = (v * math.cos(a), v * math.sin(a))
+        control.angular_velocity = w
+        if self._substeps == 1:
+            self._space.step(self._h)
+        else:
+            for _ in range(self._substeps):
+                self._space.step(self._h)
+        x, y = body.position
+        px, py = self.trajectory[-1]
+        self.path_length += math.hypot(x - px, y - py)
+        self.trajectory.append((x, y))
+        t = self.total_ticks = self.total_ticks + 1
+        x0, y0, x1, y1 = self._room_box
+        if not (x0 <= x <= x1 and y0 <= y <= y1):
+            self._moved_room(x, y)
+        if t < self._next_frame:
+            return False
+        periods = (self._p_laser, self._p_obj, self._p_door, self._p_odom)
+        self._next_frame = min((t // p + 1) * p for p in periods)
+        if t % self._p_odom == 0:
+            self._odom = self._sensors.odometer(x, y, body.angle, self.rng)
+        lz, ob, do = t % self._p_laser == 0, t % self._p_obj == 0, t % self._p_door == 0
+        if lz or ob or do:
+            self._read(laser=lz, objects=ob, doors=do)
+            return True
+        return False
+
+    # -- ground truth (for the env, the oracle, rendering and tests) -------------------
 
     @property
     def pose(self) -> Pose:
         """The robot's true pose (heading wrapped into ``[-pi, pi)``)."""
         x, y = self._body.position
-        return Pose(float(x), float(y), _wrap(self._body.angle))
+        return Pose(float(x), float(y), wrap_angle(self._body.angle))
 
     @property
     def sim_time(self) -> float:
@@ -272,44 +344,11 @@ class World:
         """The layout's cached static geometry."""
         return self._geo
 
-    @property
-    def velocity(self) -> tuple[float, float]:
-        """The commanded forward speed (m/s) and turning rate (rad/s)."""
-        return (self._drive.v, self._drive.w)
-
     def current_room(self) -> str | None:
         """The id of the room whose rectangle holds the robot's centre."""
         return self._room
 
-    def at_door(self) -> str | None:
-        """The door of the current room whose front the robot stands at and faces."""
-        c = self.config
-        x, y = self._body.position
-        th = self._body.angle
-        best, best_d = None, math.inf
-        for did in self._geo.room_doors.get(self._room, ()):
-            dg = self._geo.doors[did]
-            fx, fy = dg.front(self._room, c.door_front_m)
-            dist = math.hypot(fx - x, fy - y)
-            if dist > c.at_door_distance_m or dist >= best_d:
-                continue
-            face = math.atan2(dg.center[1] - y, dg.center[0] - x)
-            if abs(_wrap(face - th)) <= c.at_door_heading_rad:
-                best, best_d = did, dist
-        return best
-
-    # -- sensing -------------------------------------------------------------------
-
-    def sense(self) -> Percept:
-        """Read every sensor now."""
-        self._read(laser=True, objects=True, doors=True)
-        x, y = self._body.position
-        self._odom = self._sensors.odometer(float(x), float(y), self._body.angle, self.rng)
-        return self.percept()
-
-    def percept(self) -> Percept:
-        """The latest reading of every sensor, without reading them again."""
-        return Percept(self._objects, self._doors, self._odom, self.at_door(), self._laser.copy())
+    # -- internals -------------------------------------------------------------------
 
     def _read(self, *, laser: bool, objects: bool, doors: bool) -> None:
         x, y = self.trajectory[-1]
@@ -326,76 +365,13 @@ class World:
             false_ids=self._false_ids,
         )
         if frame.laser is not None:
+            frame.laser.flags.writeable = False
             self._laser = frame.laser
-            self._front_free = actuation.front_free(self, frame.laser)
-            self._front_free_at = self.path_length
+            self._scans += 1
         if frame.objects is not None:
             self._objects = frame.objects
-            if self._seen is not None:
-                for det in frame.objects:
-                    self._seen.setdefault(det.object_id, det)
         if frame.doors is not None:
             self._doors = frame.doors
-            for det in frame.doors:
-                a = th + det.bearing
-                self._known_doors[det.door_id] = (
-                    x + det.range * math.cos(a),
-                    y + det.range * math.sin(a),
-                )
-
-    # -- physics -------------------------------------------------------------------
-
-    def tick(self, v: float, w: float) -> bool:
-        """Advance one control tick commanding forward speed ``v`` and turning rate ``w``.
-
-        The command is clipped to the speed limits and approached within the
-        acceleration limits. Sensors due at the new tick are read.
-
-        Returns:
-            True when a camera or the laser produced a new frame.
-        """
-        c = self.config
-        d = self._drive
-        vmax, wmax = c.max_linear_speed_mps, c.max_angular_speed_radps
-        v = vmax if v > vmax else -vmax if v < -vmax else v
-        w = wmax if w > wmax else -wmax if w < -wmax else w
-        dv, dw = v - d.v, w - d.w
-        d.v += self._dv if dv > self._dv else -self._dv if dv < -self._dv else dv
-        d.w += self._dw if dw > self._dw else -self._dw if dw < -self._dw else dw
-        if self._substeps == 1:
-            self._space.step(self._h)
-        else:
-            for _ in range(self._substeps):
-                self._space.step(self._h)
-        x, y = self._body.position
-        px, py = self.trajectory[-1]
-        self.path_length += math.hypot(x - px, y - py)
-        self.trajectory.append((x, y))
-        t = self.total_ticks = self.total_ticks + 1
-        contacts = self._contacts
-        if contacts.touching or contacts.events != self._events_seen:
-            self._events_seen = contacts.events
-            self._dirty_until = t + self._persist_ticks
-        if t > self._dirty_until:
-            self._clean = (x, y, self._body.angle, d.v, d.w)
-            if self._log:
-                self._log = []
-        else:
-            self._log.append((d.v, d.w))
-        x0, y0, x1, y1 = self._room_box
-        if not (x0 <= x <= x1 and y0 <= y <= y1):
-            self._moved_room(x, y)
-        if t < self._next_frame:
-            return False
-        periods = (self._p_laser, self._p_obj, self._p_door, self._p_odom)
-        self._next_frame = min((t // p + 1) * p for p in periods)
-        if t % self._p_odom == 0:
-            self._odom = self._sensors.odometer(x, y, self._body.angle, self.rng)
-        lz, ob, do = t % self._p_laser == 0, t % self._p_obj == 0, t % self._p_door == 0
-        if lz or ob or do:
-            self._read(laser=lz, objects=ob, doors=do)
-            return True
-        return False
 
     def _set_room(self, room: str) -> None:
         self._room = room
@@ -404,44 +380,8 @@ class World:
 
     def _moved_room(self, x: float, y: float) -> None:
         new = self._geo.room_at(x, y)
-        if new is None or new == self._room:
-            return
-        old = self._room
-        self._set_room(new)
-        self._known_doors = {}
-        self._doors_surveyed = False
-        joins = [did for did in self._geo.room_doors[old] if self._geo.doors[did].other(old) == new]
-        door = min(
-            joins,
-            key=lambda k: math.hypot(
-                self._geo.doors[k].center[0] - x, self._geo.doors[k].center[1] - y
-            ),
-            default=None,
-        )
-        if self._seen is not None:
-            for k, det in self._seen.items():
-                self._seen_before.setdefault(k, det)  # type: ignore[union-attr]
-            self._seen = {}
-            self._crossed = door
-
-    # -- behaviors -----------------------------------------------------------------
-
-    def find_door(self, ignore: frozenset[str] = frozenset()) -> BehaviorResult:
-        """findDoor(): turn in place (then from the room centre) until a door not in
-        ``ignore`` is seen."""
-        return actuation.find_door(self, frozenset(ignore))
-
-    def go_to_door(self, door_id: str) -> BehaviorResult:
-        """goToDoor(d): drive to the front of door ``d`` (seen or known) and face it."""
-        return actuation.go_to_door(self, door_id)
-
-    def pass_door(self, door_id: str) -> BehaviorResult:
-        """goToNextPlace(p): from the front of ``door_id`` pass into the adjacent room."""
-        return actuation.pass_door(self, door_id)
-
-    def explore(self) -> BehaviorResult:
-        """exploration(): look around the room (and from its centre if it is large)."""
-        return actuation.explore(self)
+        if new is not None and new != self._room:
+            self._set_room(new)
 
     # -- rendering -------------------------------------------------------------------
 
@@ -470,14 +410,10 @@ class World:
 
 
 _DERIVED = frozenset(
-    {"_geo", "_sensors", "_body", "_drive", "_window", "_p_obj", "_p_door", "_p_laser"}
-    | {"_p_odom", "_h", "_dv", "_dw", "_next_frame", "_room_box", "_space", "_contacts"}
-    | {"_persist_ticks", "_substeps"}
+    {"_geo", "_sensors", "_body", "_control", "_window", "_p_obj", "_p_door", "_p_laser"}
+    | {"_p_odom", "_h", "_dv", "_dw", "_vmax", "_wmax", "_next_frame", "_room_box", "_space"}
+    | {"_substeps"}
 )
-
-
-def _wrap(a: float) -> float:
-    return (a + math.pi) % _TWO_PI - math.pi
 
 
 def _corners(o: Any) -> list[tuple[float, float]]:

@@ -92,7 +92,8 @@ class BehaviorResult:
     ``crossed_door`` is the door whose gap the robot passed through, if any.
     ``doors_seen`` lists the doors the door camera has seen in the room the robot is in
     since it entered that room (during this behavior or before), sorted. ``percept``
-    is the sensor reading when the behavior ended.
+    is the sensor reading when the behavior ended. ``failure`` names why a behavior
+    did not succeed (``"blocked"``, ``"timeout"``, ...), ``None`` when it did.
     """
 
     outcome: Outcome
@@ -105,6 +106,7 @@ class BehaviorResult:
     objects_seen_before_crossing: tuple[ObjectDetection, ...] = ()
     doors_seen: tuple[str, ...] = ()
     message: str = ""
+    failure: str | None = None
 
     @property
     def succeeded(self) -> bool:

@@ -1,0 +1,377 @@
+"""The planner's local costmap: what the laser and the door camera showed in this place.
+
+As move_base ran without a static map in the paper, the robot plans only on what it
+sensed since it entered the current place: every laser hit (a beam shorter than the
+scanner's range) marks its cell as an obstacle, cells where recovery found the way
+blocked are marked too, and the obstacles are inflated by the robot's radius plus
+its clearance. Space the laser has not seen counts as free (move_base's default
+without ``track_unknown_space``); the low-level controller's laser guard and the
+recovery behaviors handle what that optimism misses.
+
+Door positions come from the door camera (a running mean of the detections in this
+place); a door's normal from the laser hits of the wall it sits in.
+
+>>> m = LocalMap(0.3)
+>>> m.add_hits(np.array([[2.0, y] for y in np.arange(-1.0, 1.01, 0.1)]))
+>>> m.clear((0.0, 0.0), (1.0, 0.0)), m.clear((0.0, 0.0), (3.0, 0.0))
+(True, False)
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+
+import numpy as np
+from scipy import ndimage
+
+__all__ = ["CELL_M", "DoorEstimate", "LocalMap"]
+
+Point = tuple[float, float]
+
+#: Costmap resolution in metres.
+CELL_M = 0.1
+#: Margin in metres of free space kept around the robot and the goal in a plan's window.
+_WINDOW_PAD_M = 2.0
+#: Wall hits within this ring (metres) around a door's centre fit the wall's direction.
+_WALL_RING_M = (0.4, 1.6)
+#: A hit lies on the fitted wall line when it is this close (metres).
+_WALL_INLIER_M = 0.08
+#: A hit this far (metres) behind a door's wall line lies in the next place.
+_BEHIND_DOOR_M = 0.15
+#: The refitted wall line keeps the hits this close (metres).
+_WALL_REFIT_M = 0.02
+#: Fewer inlier hits than this and the door's normal is taken as pointing at the robot.
+_MIN_WALL_HITS = 5
+
+_NEIGHBOURS = tuple(
+    (dj, di, math.hypot(dj, di)) for dj in (-1, 0, 1) for di in (-1, 0, 1) if dj or di
+)
+
+
+class DoorEstimate:
+    """A door seen by the door camera: the mean of its detected centres."""
+
+    __slots__ = ("n", "x", "y")
+
+    def __init__(self) -> None:
+        self.n = 0
+        self.x = 0.0
+        self.y = 0.0
+
+    def add(self, x: float, y: float) -> None:
+        self.n += 1
+        self.x += (x - self.x) / self.n
+        self.y += (y - self.y) / self.n
+
+    @property
+    def center(self) -> Point:
+        return (self.x, self.y)
+
+    def __getstate__(self) -> tuple[int, float, float]:
+        return (self.n, self.x, self.y)
+
+    def __setstate__(self, state: tuple[int, float, float]) -> None:
+        self.n, self.x, self.y = state
+
+
+class LocalMap:
+    """Obstacles and doors sensed in the current place, and planning on them.
+
+    Args:
+        inflation_m: Obstacles grow by this radius (robot radius plus clearance).
+    """
+
+    def __init__(self, inflation_m: float) -> None:
+        self.inflation_m = float(inflation_m)
+        self._cells: set[tuple[int, int]] = set()
+        self._hits: list[np.ndarray] = []
+        self._points: np.ndarray = np.zeros((0, 2))
+        self.doors: dict[str, DoorEstimate] = {}
+        #: Set once every look point of this place was visited by a door search.
+        self.surveyed = False
+        self._grid_key: tuple[int, int, int, int, int] | None = None
+        self._grid: np.ndarray = np.zeros((0, 0))
+        self._version = 0
+
+    # -- what was sensed ---------------------------------------------------------
+
+    def add_hits(self, points: np.ndarray) -> None:
+        """Mark laser hit points ``(N, 2)`` (world coordinates) as obstacles."""
+        if not len(points):
+            return
+        points = np.asarray(points, dtype=float)
+        cells = np.floor(points / CELL_M).astype(np.int64).tolist()
+        # One point per obstacle cell keeps the clearance checks short.
+        keep = []
+        for k, (i, j) in enumerate(cells):
+            if (i, j) not in self._cells:
+                self._cells.add((i, j))
+                keep.append(k)
+        if keep:
+            self._hits.append(points[keep])
+            self._version += 1
+
+    def add_scan(
+        self,
+        pose: tuple[float, float, float],
+        angles: np.ndarray,
+        ranges: np.ndarray,
+        max_range: float,
+    ) -> None:
+        """Add a laser scan taken at ``pose = (x, y, heading)``."""
+        hit = ranges < max_range - 1e-6
+        if not hit.any():
+            return
+        a = pose[2] + angles[hit]
+        r = ranges[hit]
+        self.add_hits(np.stack([pose[0] + r * np.cos(a), pose[1] + r * np.sin(a)], axis=1))
+
+    def mark_blocked(self, point: Point) -> None:
+        """Mark ``point`` as an obstacle: recovery found the way blocked there."""
+        self.add_hits(np.array([point]))
+
+    def add_door(
+        self, door_id: str, pose: tuple[float, float, float], bearing: float, rng: float
+    ) -> None:
+        """Add a door camera detection made at ``pose``."""
+        a = pose[2] + bearing
+        est = self.doors.setdefault(door_id, DoorEstimate())
+        est.add(pose[0] + rng * math.cos(a), pose[1] + rng * math.sin(a))
+
+    @property
+    def points(self) -> np.ndarray:
+        """Every obstacle point ``(N, 2)`` marked so far."""
+        if len(self._hits) > 1 or (self._hits and self._points is not self._hits[0]):
+            self._points = np.concatenate(self._hits)
+            self._hits = [self._points]
+        return self._points
+
+    # -- doors ---------------------------------------------------------------------
+
+    def door_frame(self, door_id: str, robot_xy: Point) -> tuple[Point, Point] | None:
+        """The door's estimated centre and unit normal pointing into this place.
+
+        The normal is perpendicular to the wall line fitted through the laser hits
+        around the door (the line through the door's centre that most hits lie on),
+        or, with too few hits, the direction from the door to the robot.
+        """
+        est = self.doors.get(door_id)
+        if est is None:
+            return None
+        cx, cy = est.center
+        toward = np.array([robot_xy[0] - cx, robot_xy[1] - cy])
+        normal = toward / max(float(np.hypot(*toward)), 1e-9)
+        pts = self.points
+        if len(pts) >= _MIN_WALL_HITS:
+            rel = pts - (cx, cy)
+            dist = np.hypot(rel[:, 0], rel[:, 1])
+            ring = rel[(dist >= _WALL_RING_M[0]) & (dist <= _WALL_RING_M[1])]
+            if len(ring) >= _MIN_WALL_HITS:
+                dirs = ring / np.hypot(ring[:, 0], ring[:, 1])[:, None]
+                # Perpendicular distance of every hit to the line along every candidate.
+                off = np.abs(
+                    ring[:, 0][None, :] * dirs[:, 1:2] - ring[:, 1][None, :] * dirs[:, 0:1]
+                )
+                inliers = off < _WALL_INLIER_M
+                best = int(np.argmax(inliers.sum(axis=1)))
+                chosen = ring[inliers[best]]
+                if len(chosen) >= _MIN_WALL_HITS:
+                    n = _fit_normal(chosen)
+                    if n @ toward < 0:
+                        n = -n
+                    normal = n
+        return (cx, cy), (float(normal[0]), float(normal[1]))
+
+    # -- planning ------------------------------------------------------------------
+
+    def _window(self, points: list[Point]) -> tuple[int, int, int, int]:
+        xs = [p[0] for p in points]
+        ys = [p[1] for p in points]
+        pad = _WINDOW_PAD_M
+        return (
+            math.floor((min(xs) - pad) / CELL_M),
+            math.floor((min(ys) - pad) / CELL_M),
+            math.ceil((max(xs) + pad) / CELL_M),
+            math.ceil((max(ys) + pad) / CELL_M),
+        )
+
+    def free_grid(self, window: tuple[int, int, int, int]) -> np.ndarray:
+        """Cells ``(ny, nx)`` of ``window = (i0, j0, i1, j1)`` clear of the inflated
+        obstacles (cell ``(j, i)`` is centred at ``((i0 + i + 0.5) * CELL_M, ...)``)."""
+        # Hit cells hold a point somewhere inside: count half a cell of doubt.
+        return self.distance_grid(window) >= self.inflation_m + 0.5 * CELL_M
+
+    def distance_grid(self, window: tuple[int, int, int, int]) -> np.ndarray:
+        """Metres from each cell of ``window`` to the nearest obstacle cell."""
+        key = (*window, self._version)
+        if key == self._grid_key:
+            return self._grid
+        i0, j0, i1, j1 = window
+        occupied = np.zeros((j1 - j0, i1 - i0), dtype=bool)
+        if self._cells:
+            cells = np.array(sorted(self._cells))
+            ok = (cells[:, 0] >= i0) & (cells[:, 0] < i1) & (cells[:, 1] >= j0) & (cells[:, 1] < j1)
+            occupied[cells[ok, 1] - j0, cells[ok, 0] - i0] = True
+        if occupied.any():
+            dist = ndimage.distance_transform_edt(~occupied) * CELL_M
+        else:
+            dist = np.full(occupied.shape, np.inf)
+        self._grid_key, self._grid = key, dist
+        return dist
+
+    def clearance_free(self, p: Point) -> bool:
+        """True when the robot's disc centred at ``p`` keeps clear of every obstacle."""
+        pts = self.points
+        if not len(pts):
+            return True
+        d2 = (pts[:, 0] - p[0]) ** 2 + (pts[:, 1] - p[1]) ** 2
+        return bool(d2.min() >= self.inflation_m**2)
+
+    def clear(self, p: Point, q: Point, exempt: float = 0.0) -> bool:
+        """True when the disc moving straight from ``p`` to ``q`` keeps clear of the
+        obstacles (the first ``exempt`` metres excepted: the robot may start close)."""
+        pts = self.points
+        if not len(pts):
+            return True
+        dx, dy = q[0] - p[0], q[1] - p[1]
+        length2 = dx * dx + dy * dy
+        rx, ry = pts[:, 0] - p[0], pts[:, 1] - p[1]
+        t = np.clip((rx * dx + ry * dy) / length2, 0.0, 1.0) if length2 > 0 else np.zeros(len(pts))
+        ex, ey = rx - t * dx, ry - t * dy
+        # Hits sample a surface a beam spacing apart: keep half a cell more.
+        margin = self.inflation_m + 0.5 * CELL_M
+        near = ex * ex + ey * ey < margin * margin
+        if exempt > 0 and length2 > 0:
+            near &= t * math.sqrt(length2) >= exempt
+        return not bool(near.any())
+
+    def nearest_free(
+        self, p: Point, window: tuple[int, int, int, int] | None = None
+    ) -> Point | None:
+        """The free cell centre nearest to ``p`` (``p`` itself when it is free)."""
+        if self.clearance_free(p):
+            return p
+        window = window or self._window([p])
+        free = self.free_grid(window)
+        if not free.any():
+            return None
+        jj, ii = np.nonzero(free)
+        xs = (window[0] + ii + 0.5) * CELL_M
+        ys = (window[1] + jj + 0.5) * CELL_M
+        k = int(np.argmin((xs - p[0]) ** 2 + (ys - p[1]) ** 2))
+        return (float(xs[k]), float(ys[k]))
+
+    def plan(self, start: Point, goal: Point) -> tuple[Point, ...] | None:
+        """Waypoints from ``start`` to ``goal`` around the inflated obstacles.
+
+        Straight when the segment is clear; else an A* path over the costmap's free
+        cells, pulled tight into a few waypoints. ``None`` when no path exists.
+        """
+        exempt = self.inflation_m + CELL_M
+        if self.clear(start, goal, exempt):
+            return (goal,)
+        window = self._window([start, goal])
+        dist = self.distance_grid(window)
+        free = dist >= self.inflation_m + 0.5 * CELL_M
+        i0, j0 = window[0], window[1]
+        ny, nx = free.shape
+
+        def cell(p: Point) -> tuple[int, int]:
+            return (
+                min(max(math.floor(p[1] / CELL_M) - j0, 0), ny - 1),
+                min(max(math.floor(p[0] / CELL_M) - i0, 0), nx - 1),
+            )
+
+        s, g = cell(start), cell(goal)
+        # The robot may stand within the inflation (after a contact): let it leave by
+        # the cells near it that its disc can still occupy.
+        near = _disc(free.shape, s, self.inflation_m / CELL_M)
+        free |= near & (dist >= 0.5 * self.inflation_m)
+        free[s] = True
+        free[g] = free[g] or self.clearance_free(goal)
+        if not free[g]:
+            return None
+        cells = _astar(free, s, g)
+        if cells is None:
+            return None
+        points = [((i0 + i + 0.5) * CELL_M, (j0 + j + 0.5) * CELL_M) for j, i in cells]
+        way: list[Point] = []
+        anchor, anchor_exempt = start, exempt
+        prev = points[0]
+        for p in points[1:]:
+            if not self.clear(anchor, p, anchor_exempt):
+                way.append(prev)
+                anchor, anchor_exempt = prev, 0.0
+            prev = p
+        if not self.clear(anchor, goal, anchor_exempt):
+            way.append(prev)
+        return (*way, goal)
+
+    def extent(self, robot_xy: Point) -> tuple[float, float, float, float] | None:
+        """The box ``(x0, y0, x1, y1)`` where the walls of this place were seen: the
+        bulk of the obstacle hits, leaving out those behind the wall of a known door
+        (seen through its gap, in the next place)."""
+        pts = self.points
+        for door_id in self.doors:
+            frame = self.door_frame(door_id, robot_xy)
+            if frame is not None and len(pts):
+                (cx, cy), (nx, ny) = frame
+                pts = pts[(pts[:, 0] - cx) * nx + (pts[:, 1] - cy) * ny > -_BEHIND_DOOR_M]
+        if len(pts) < 8:
+            return None
+        lo = np.percentile(pts, 2, axis=0)
+        hi = np.percentile(pts, 98, axis=0)
+        return (float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1]))
+
+
+def _fit_normal(points: np.ndarray) -> np.ndarray:
+    """The unit normal of the line through ``points`` (total least squares), refitted
+    on the points that lie close to it (a jamb's rounded end is left out)."""
+    for _ in range(3):
+        mean = points.mean(axis=0)
+        _, _, vt = np.linalg.svd(points - mean, full_matrices=False)
+        n = np.array([-vt[0][1], vt[0][0]])
+        near = np.abs((points - mean) @ n) < _WALL_REFIT_M
+        if near.all() or near.sum() < _MIN_WALL_HITS:
+            break
+        points = points[near]
+    return n
+
+
+def _disc(shape: tuple[int, ...], c: tuple[int, int], r: float) -> np.ndarray:
+    jj, ii = np.ogrid[: shape[0], : shape[1]]
+    return (jj - c[0]) ** 2 + (ii - c[1]) ** 2 <= r * r
+
+
+def _astar(
+    free: np.ndarray, s: tuple[int, int], g: tuple[int, int]
+) -> list[tuple[int, int]] | None:
+    """Cells of a shortest 8-connected path from ``s`` to ``g`` over ``free`` cells."""
+    ny, nx = free.shape
+    gj, gi = g
+    best = {s: 0.0}
+    came: dict[tuple[int, int], tuple[int, int]] = {}
+    heap = [(math.hypot(s[0] - gj, s[1] - gi), 0.0, s)]
+    while heap:
+        _, cost, cur = heapq.heappop(heap)
+        if cur == g:
+            path = [cur]
+            while cur in came:
+                cur = came[cur]
+                path.append(cur)
+            return path[::-1]
+        if cost > best.get(cur, math.inf):
+            continue
+        j, i = cur
+        for dj, di, step in _NEIGHBOURS:
+            jj, ii = j + dj, i + di
+            if not (0 <= jj < ny and 0 <= ii < nx) or not free[jj, ii]:
+                continue
+            new = cost + step
+            nxt = (jj, ii)
+            if new < best.get(nxt, math.inf):
+                best[nxt] = new
+                came[nxt] = cur
+                heapq.heappush(heap, (new + math.hypot(jj - gj, ii - gi), new, nxt))
+    return None

@@ -1,0 +1,382 @@
+"""The high-level controller (HLC): the paper's four behaviors as simple actions.
+
+A :class:`Controller` runs behaviors on a :class:`~wrra.envs.robot.Robot` and keeps
+what the robot sensed in the place it is in (a :class:`~wrra.envs.costmap.LocalMap`
+of laser hits and door estimates), started afresh when it passes a door. Behaviors
+(paper section 3):
+
+* ``find_door(ignore)``: turn counter-clockwise up to a full turn, succeeding as soon
+  as the door camera sees a door not yet known here and not in ``ignore``; else visit
+  the place's look points and turn there; else face the next known door not in
+  ``ignore`` and fail (``no_door``).
+* ``explore()``: turn a full turn; in a place whose sensed extent is longer than
+  ``large_room_m`` visit its look points and turn again; succeed if any object was
+  seen (else ``nothing_seen``).
+* ``go_to_door(d)``: drive to the front of ``d`` (known from the door camera in this
+  place) and face it.
+* ``pass_door(d)``: from the front of ``d`` drive through its centre to
+  ``pass_depth_m`` beyond it, facing into the next place.
+
+Drives are planned on the local costmap and recover as ROS move_base does when
+progress stops: back off, rotate in place (the laser marks what it sees), mark the
+spot that blocked, replan and retry, at most ``recovery_attempts`` times; only then
+does the behavior fail as ``blocked``. The marked spot stays in the place's map, so
+a later attempt from the same pose plans another way. Every failed behavior carries
+one of :data:`FAILURES` in ``BehaviorResult.failure``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import math
+from collections.abc import Callable
+
+from wrra.envs.costmap import LocalMap
+from wrra.envs.llc import Motion, Timeout, back_off, brake, drive, full_turn, turn_to
+from wrra.envs.robot import OdometerPose, PoseSource, Robot
+from wrra.perception.detections import BehaviorResult, Outcome, Pose
+
+__all__ = ["FAILURES", "Controller"]
+
+Point = tuple[float, float]
+
+#: Why a behavior failed (``BehaviorResult.failure``).
+FAILURES: dict[str, str] = {
+    "timeout": "the behavior's tick limit was reached",
+    "blocked": "progress stopped and every recovery (back off, rotate, replan) failed",
+    "no_route": "the costmap holds no free path to the goal",
+    "not_visible": "the door was not seen in this place",
+    "not_at_door": "goToNextPlace needs the robot at the front of the door, facing it",
+    "missed": "the drive ended but the robot is not at the front of the door",
+    "not_through": "the robot did not get beyond the door",
+    "no_door": "findDoor saw no door that is new or not ignored",
+    "nothing_seen": "exploration saw no object",
+}
+
+#: The spot marked as blocked lies this far (metres) ahead of the disc's edge.
+_BLOCK_AHEAD_M = 0.1
+#: goToDoor replans when the door's estimated front moves this far (metres).
+_FRONT_MOVED_M = 0.1
+#: goToDoor refines its goal at most this many times.
+_MAX_REFINES = 4
+
+
+class _Failed(Exception):
+    def __init__(self, failure: str, message: str) -> None:
+        super().__init__(message)
+        self.failure = failure
+        self.message = message
+
+
+class Controller:
+    """Runs the behaviors on ``robot``, steering by ``pose``.
+
+    Args:
+        robot: The robot's interface (a :class:`~wrra.envs.world.World`).
+        pose: Where the robot believes it is; its odometer when ``None``.
+
+    Attributes:
+        place: The local map of the place the robot is in.
+        last_motion: The last behavior's :class:`~wrra.envs.llc.Motion` (its ticks,
+            distance and recovery steps), ``None`` before the first behavior.
+    """
+
+    def __init__(self, robot: Robot, pose: PoseSource | None = None) -> None:
+        self.robot = robot
+        self.pose = pose if pose is not None else OdometerPose(robot)
+        self.place = self._new_place()
+        self.last_motion: Motion | None = None
+        Motion(robot, self.pose, self.place, 0)  # what the sensors show now
+
+    def _new_place(self) -> LocalMap:
+        c = self.robot.config
+        return LocalMap(c.robot_radius_m + c.clearance_m)
+
+    # -- behaviors -----------------------------------------------------------------
+
+    def find_door(self, ignore: frozenset[str] = frozenset()) -> BehaviorResult:
+        """findDoor(): look for a door not known in this place and not in ``ignore``.
+
+        It first looks for a door this place has not shown yet (turning, then from
+        the look points), so that repeated calls find every door of a large room. If
+        there is none, it turns to the next known door counter-clockwise that is not
+        in ``ignore`` and reports FAILED (``no_door``).
+        """
+        ignore = frozenset(ignore)
+        robot = self.robot
+        m = self._start(robot.config.find_door_max_ticks)
+        place = self.place
+        known = frozenset(place.doors) | ignore
+
+        def sees_new() -> bool:
+            return any(d.door_id not in known for d in robot.doors)
+
+        def sees_other() -> bool:
+            return any(d.door_id not in ignore for d in robot.doors)
+
+        def body() -> BehaviorResult:
+            if sees_other():
+                return self._finish(m, Outcome.SUCCEEDED, None, "door in view")
+            # A place already searched from its look points is not searched again.
+            found = False if place.surveyed else full_turn(m, sees_new)
+            if not found and not place.surveyed:
+                for point in self._look_points(m):
+                    if _dist(m.pose, point) > 2 * robot.config.goal_tolerance_m:
+                        try:
+                            found = self._navigate(m, point, sees_new) == "stopped"
+                        except _Failed:
+                            found = False  # look from where the robot got to
+                        if not found:
+                            found = full_turn(m, sees_new)
+                    if found:
+                        break
+            if found:
+                brake(m)
+                return self._finish(m, Outcome.SUCCEEDED, None, "new door in view")
+            place.surveyed = True
+            # Face the next known door counter-clockwise, so that repeated calls cycle
+            # through all of them in order.
+            p = m.pose
+            turns = []
+            for did, est in sorted(place.doors.items()):
+                if did not in ignore:
+                    bearing = math.atan2(est.y - p.y, est.x - p.x)
+                    turns.append(((bearing - p.theta) % (2 * math.pi), bearing, did))
+            if turns:
+                _, bearing, did = min(turns)
+                turn_to(m, bearing)
+                if not any(d.door_id == did for d in robot.doors):
+                    # Out of the door camera's range from here: look from the look
+                    # point nearest to the door instead.
+                    est = place.doors[did]
+                    point = min(self._look_points(m), key=lambda q: math.dist(q, est.center))
+                    if _dist(m.pose, point) > 2 * robot.config.goal_tolerance_m:
+                        with contextlib.suppress(_Failed):
+                            self._navigate(m, point)
+                        p = m.pose
+                        turn_to(m, math.atan2(est.y - p.y, est.x - p.x))
+            if not sees_other():
+                full_turn(m, sees_other)
+            brake(m)
+            if sees_other():
+                return self._finish(
+                    m, Outcome.FAILED, "no_door", "no new door; a known door in view"
+                )
+            return self._finish(m, Outcome.FAILED, "no_door", "no door found")
+
+        return self._run(m, body)
+
+    def explore(self) -> BehaviorResult:
+        """exploration(): turn around, and visit the look points of a large place."""
+        robot = self.robot
+        m = self._start(robot.config.explore_max_ticks)
+
+        def body() -> BehaviorResult:
+            full_turn(m)
+            ext = self.place.extent((m.pose.x, m.pose.y))
+            if ext is not None and max(ext[2] - ext[0], ext[3] - ext[1]) > (
+                robot.config.large_room_m
+            ):
+                for point in self._look_points(m):
+                    if _dist(m.pose, point) > 0.5:
+                        # On failure, look around from where the robot got to.
+                        with contextlib.suppress(_Failed):
+                            self._navigate(m, point)
+                        full_turn(m)
+            brake(m)
+            self.place.surveyed = True  # the same look points findDoor() would use
+            result = self._finish(m, Outcome.SUCCEEDED, None, "")
+            if result.objects_seen:
+                return result
+            return dataclasses.replace(
+                result, outcome=Outcome.FAILED, failure="nothing_seen", message="no object seen"
+            )
+
+        return self._run(m, body)
+
+    def go_to_door(self, door_id: str) -> BehaviorResult:
+        """goToDoor(d): drive to the front of door ``d`` and face it."""
+        robot = self.robot
+        m = self._start(robot.config.go_to_door_max_ticks)
+        place = self.place
+        depth = robot.config.door_front_m
+
+        def front() -> tuple[Point, Point] | None:
+            frame = place.door_frame(door_id, (m.pose.x, m.pose.y))
+            if frame is None:
+                return None
+            (cx, cy), (nx, ny) = frame
+            return (cx + nx * depth, cy + ny * depth), (cx, cy)
+
+        def body() -> BehaviorResult:
+            goal = front()
+            if goal is None:
+                raise _Failed("not_visible", f"door {door_id!r} is neither in view nor known here")
+            for _ in range(_MAX_REFINES):
+                aim = goal[0]
+
+                def moved(aim: Point = aim) -> bool:
+                    new = front()
+                    return new is not None and math.dist(new[0], aim) > _FRONT_MOVED_M
+
+                if self._navigate(m, aim, moved) != "stopped":
+                    break
+                goal = front() or goal
+            centre = goal[1]
+            p = m.pose
+            turn_to(m, math.atan2(centre[1] - p.y, centre[0] - p.x))
+            brake(m)
+            if robot.at_door() == door_id:
+                return self._finish(m, Outcome.SUCCEEDED, None, f"at door {door_id}")
+            raise _Failed("missed", f"ended away from the front of door {door_id!r}")
+
+        return self._run(m, body)
+
+    def pass_door(self, door_id: str) -> BehaviorResult:
+        """goToNextPlace(p) through ``door_id``: from its front, into the next place."""
+        robot = self.robot
+        c = robot.config
+        m = self._start(c.pass_door_max_ticks)
+        place = self.place
+
+        def body() -> BehaviorResult:
+            if door_id not in place.doors:
+                raise _Failed("not_visible", f"door {door_id!r} was not seen in this place")
+            if robot.at_door() != door_id:
+                raise _Failed("not_at_door", f"not at the front of door {door_id!r}")
+            frame = place.door_frame(door_id, (m.pose.x, m.pose.y))
+            assert frame is not None
+            (cx, cy), (nx, ny) = frame
+            target = (cx - nx * c.pass_depth_m, cy - ny * c.pass_depth_m)
+            heading = math.atan2(-ny, -nx)
+            new_place = self._new_place()
+
+            def side() -> float:
+                return (m.pose.x - cx) * nx + (m.pose.y - cy) * ny
+
+            def watch() -> None:
+                if m.crossed is None and side() < 0.0:
+                    m.cross(door_id, new_place)
+                    self.place = new_place
+
+            m.on_tick = watch
+            turn_to(m, heading)
+            for attempt in range(c.recovery_attempts + 1):
+                # Through the door's centre, on its axis.
+                way = ((cx, cy), target) if side() > 0.2 else (target,)
+                if drive(m, way) == "arrived":
+                    break
+                if attempt == c.recovery_attempts:
+                    raise _Failed("blocked", f"could not get through door {door_id!r}")
+                m.recoveries.append("back_off")
+                back_off(m, c.recovery_back_off_m)
+                m.recoveries.append("replan")
+            turn_to(m, heading)
+            brake(m)
+            m.on_tick = None
+            if m.crossed == door_id and side() < -c.robot_radius_m:
+                return self._finish(m, Outcome.SUCCEEDED, None, f"passed {door_id}")
+            raise _Failed("not_through", f"did not get through door {door_id!r}")
+
+        return self._run(m, body)
+
+    # -- helpers ---------------------------------------------------------------------
+
+    def _start(self, max_ticks: int) -> Motion:
+        m = Motion(self.robot, self.pose, self.place, max_ticks)
+        self.last_motion = m
+        return m
+
+    def _run(self, m: Motion, body: Callable[[], BehaviorResult]) -> BehaviorResult:
+        try:
+            return body()
+        except Timeout:
+            m.on_tick = None
+            return self._finish(m, Outcome.TIMED_OUT, "timeout", "tick limit reached")
+        except _Failed as failed:
+            m.on_tick = None
+            try:
+                brake(m)
+            except Timeout:
+                return self._finish(m, Outcome.TIMED_OUT, "timeout", "tick limit reached")
+            return self._finish(m, Outcome.FAILED, failed.failure, failed.message)
+
+    def _finish(
+        self, m: Motion, outcome: Outcome, failure: str | None, message: str
+    ) -> BehaviorResult:
+        percept = self.robot.sense()
+        m.perceive()
+        c = self.robot.config
+        return BehaviorResult(
+            outcome=outcome,
+            ticks=m.ticks,
+            seconds=m.ticks * c.dt_s,
+            path_length=m.path_length,
+            objects_seen=tuple(m.seen.values()),
+            percept=percept,
+            crossed_door=m.crossed,
+            objects_seen_before_crossing=tuple(m.seen_before.values()),
+            doors_seen=tuple(sorted(self.place.doors)),
+            message=message,
+            failure=failure,
+        )
+
+    def _navigate(self, m: Motion, goal: Point, stop: Callable[[], bool] | None = None) -> str:
+        """Drive to ``goal`` on the costmap, recovering as move_base does.
+
+        Returns ``"arrived"`` or ``"stopped"``; raises :class:`_Failed` (``no_route``
+        or ``blocked``) when it cannot get there.
+        """
+        c = self.robot.config
+        for attempt in range(c.recovery_attempts + 1):
+            route = m.place.plan((m.pose.x, m.pose.y), goal)
+            if route is None:
+                raise _Failed("no_route", f"no free path to {_fmt(goal)} on the costmap")
+            status = drive(m, route, stop)
+            if status != "stalled":
+                return status
+            if attempt == c.recovery_attempts:
+                break
+            p = m.pose
+            ahead = c.robot_radius_m + _BLOCK_AHEAD_M
+            m.place.mark_blocked((p.x + ahead * math.cos(p.theta), p.y + ahead * math.sin(p.theta)))
+            m.recoveries.append("back_off")
+            back_off(m, c.recovery_back_off_m)
+            m.recoveries.append("rotate")
+            full_turn(m)
+            m.recoveries.append("replan")
+        raise _Failed("blocked", f"blocked on the way to {_fmt(goal)}")
+
+    def _look_points(self, m: Motion) -> list[Point]:
+        """Where to turn around in this place: the centre of its sensed extent, or in
+        a long place (long side over twice ``large_room_m``) the quarter points of its
+        long axis, so that the cameras' range covers the far ends too; each moved to
+        the nearest point of the sensed free space."""
+        ext = self.place.extent((m.pose.x, m.pose.y))
+        if ext is None:
+            return [(m.pose.x, m.pose.y)]
+        x0, y0, x1, y1 = ext
+        w, h = x1 - x0, y1 - y0
+        cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+        if max(w, h) <= 2 * self.robot.config.large_room_m:
+            raw = [(cx, cy)]
+        elif w >= h:
+            raw = [(x0 + w / 4, cy), (x1 - w / 4, cy)]
+        else:
+            raw = [(cx, y0 + h / 4), (cx, y1 - h / 4)]
+        # The nearer end first, so the robot sweeps the place once.
+        raw.sort(key=lambda q: _dist(m.pose, q))
+        points = []
+        for q in raw:
+            free = self.place.nearest_free(q)
+            points.append(q if free is None else free)
+        return points
+
+
+def _dist(p: Pose, q: Point) -> float:
+    return math.hypot(q[0] - p.x, q[1] - p.y)
+
+
+def _fmt(p: Point) -> str:
+    return f"({p[0]:.2f}, {p[1]:.2f})"
