@@ -96,3 +96,40 @@ def test_door_graph_has_one_edge_per_door_with_metric_weights():
     # centre (2, 2) -> door (4, 1) -> centre (6, 2): 2 * sqrt(5)
     assert ab["weight"] == pytest.approx(2 * math.sqrt(5.0))
     assert graph.edges["c", "a"]["weight"] == pytest.approx(4.0)
+
+
+def test_the_oracle_agent_takes_the_next_best_route_after_two_failures():
+    from wrra.baselines.agents import OracleAgent, run_episodes
+    from wrra.envs.house_env import HouseEnv
+    from wrra.envs.layout import Door, HouseObject, Rect, Room, Start
+
+    # The direct door d1 has furniture on its front point (not a valid layout, so
+    # built without validation): goToDoor(d1) fails; the way round by the hall works.
+    layout = HouseLayout(
+        "detour",
+        (
+            Room("living", "LivingRoom", Rect(0, 0, 4, 4)),
+            Room("kitchen", "Kitchen", Rect(4, 0, 8, 4)),
+            Room("hall", "Hallway", Rect(0, 4, 8, 6)),
+        ),
+        (
+            Door("d1", ("living", "kitchen"), (4.0, 2.0), 0.9),
+            Door("d2", ("living", "hall"), (1.0, 4.0), 0.9),
+            Door("d3", ("hall", "kitchen"), (7.0, 4.0), 0.9),
+        ),
+        (
+            HouseObject("sofa1", "Sofa", "living", (1.0, 0.5, 0.0), (1.4, 0.6)),
+            HouseObject("box1", "Sideboard", "living", (3.3, 2.0, 0.0), (0.5, 1.6)),
+            HouseObject("stove1", "Stove", "kitchen", (7.5, 1.0, 0.0), (0.6, 0.6)),
+            HouseObject("plant1", "PottedPlant", "hall", (4.0, 5.6, 0.0), (0.4, 0.4)),
+        ),
+        Start("living", (1.5, 2.0, 0.0)),
+        "Kitchen",
+    )
+    assert oracle_route(layout).doors == ("d1",)
+    assert oracle_route(layout, avoid=frozenset({"d1"})).doors == ("d2", "d3")
+    (record,) = run_episodes(HouseEnv(layout=layout), OracleAgent(), 1)
+    actions = [str(a) for a in record.actions]
+    assert actions.count("goToDoor(d1)") == 2
+    assert "goToDoor(d2)" in actions and "goToDoor(d3)" in actions
+    assert record.success

@@ -30,20 +30,54 @@ class OracleAgent:
     a new room before the door atoms let it pass, and must see the target room's
     objects to end the episode), so its behaviors and path are the best any agent of
     this env can do, up to the behaviors' own motions. The route's length is the ℓ of
-    SPL.
+    SPL. When the same behavior toward a door fails twice in an episode, it takes the
+    next-best route, without that door.
     """
+
+    def __init__(self) -> None:
+        self._last: Atom | None = None
+        self._failures: dict[tuple[str | None, Atom], int] = {}
+        self._avoid: set[str] = set()
 
     def __call__(self, env: Any, situation: Situation, valid: tuple[Atom, ...]) -> Atom:
         from wrra.envs.layout import Start
         from wrra.envs.oracle import oracle_route
+        from wrra.errors import LayoutError
 
         base = env.unwrapped
-        if situation.holds("inUnknownRoom") and not base.perception.is_explored():
-            return EXPLORATION
+        result = base.last_result
         here = base.world.current_room()
+        if result is None and self._last is not None and base.world.total_ticks == 0:
+            self._last, self._failures, self._avoid = None, {}, set()  # a new episode
+        if result is not None and result.failure is not None and self._last is not None:
+            key = (here, self._last)
+            self._failures[key] = self._failures.get(key, 0) + 1
+            door = self._door_of(base, self._last)
+            if self._failures[key] >= 2 and door is not None:
+                self._avoid.add(door)
+        if situation.holds("inUnknownRoom") and not base.perception.is_explored():
+            self._last = EXPLORATION
+            return EXPLORATION
         pose = base.world.pose
         layout = replace(base.layout, start=Start(here, (pose.x, pose.y, pose.theta)))
-        route = oracle_route(layout)
+        try:
+            route = oracle_route(layout, avoid=frozenset(self._avoid))
+        except LayoutError:  # no route without the failed doors: try them again
+            self._avoid = set()
+            route = oracle_route(layout)
+        self._last = self._choose(base, route, valid)
+        return self._last
+
+    @staticmethod
+    def _door_of(base: Any, behavior: Atom) -> str | None:
+        if behavior.predicate == "goToDoor":
+            return behavior.args[0]
+        if behavior.predicate == "goToNextPlace":
+            return base.perception.door_to(behavior.args[0])
+        return None
+
+    @staticmethod
+    def _choose(base: Any, route: Any, valid: tuple[Atom, ...]) -> Atom:
         if not route.doors:
             return EXPLORATION  # in a room of the target type: recognise it
         door = route.doors[0]

@@ -88,6 +88,8 @@ class LocalMap:
         self._hits: list[np.ndarray] = []
         self._points: np.ndarray = np.zeros((0, 2))
         self.doors: dict[str, DoorEstimate] = {}
+        #: Spots where a drive stalled (see :meth:`mark_blocked`).
+        self.blocked: list[Point] = []
         #: Set once every look point of this place was visited by a door search.
         self.surveyed = False
         self._grid_key: tuple[int, int, int, int, int] | None = None
@@ -128,7 +130,10 @@ class LocalMap:
         self.add_hits(np.stack([pose[0] + r * np.cos(a), pose[1] + r * np.sin(a)], axis=1))
 
     def mark_blocked(self, point: Point) -> None:
-        """Mark ``point`` as an obstacle: recovery found the way blocked there."""
+        """Mark ``point`` as an obstacle: recovery found the way blocked there. Unlike
+        a laser hit, no plan may come closer to it than the robot already is, however
+        close the robot stands (so a plan from the same pose goes another way)."""
+        self.blocked.append((float(point[0]), float(point[1])))
         self.add_hits(np.array([point]))
 
     def add_door(
@@ -230,10 +235,13 @@ class LocalMap:
 
     def clear(self, p: Point, q: Point, exempt: float = 0.0) -> bool:
         """True when the disc moving straight from ``p`` to ``q`` keeps clear of the
-        obstacles (the first ``exempt`` metres excepted: the robot may start close)."""
+        obstacles (the first ``exempt`` metres excepted: the robot may start close)
+        and comes no closer to a blocked spot than it starts."""
         pts = self.points
         if not len(pts):
             return True
+        if self.blocked and not self._away_from_blocked(p, q):
+            return False
         dx, dy = q[0] - p[0], q[1] - p[1]
         length2 = dx * dx + dy * dy
         rx, ry = pts[:, 0] - p[0], pts[:, 1] - p[1]
@@ -245,6 +253,17 @@ class LocalMap:
         if exempt > 0 and length2 > 0:
             near &= t * math.sqrt(length2) >= exempt
         return not bool(near.any())
+
+    def _away_from_blocked(self, p: Point, q: Point) -> bool:
+        b = np.array(self.blocked)
+        dx, dy = q[0] - p[0], q[1] - p[1]
+        length2 = dx * dx + dy * dy
+        rx, ry = b[:, 0] - p[0], b[:, 1] - p[1]
+        t = np.clip((rx * dx + ry * dy) / length2, 0.0, 1.0) if length2 > 0 else np.zeros(len(b))
+        closest = np.hypot(rx - t * dx, ry - t * dy)
+        start = np.hypot(rx, ry)
+        margin = self.inflation_m + 0.5 * CELL_M
+        return not bool(((closest < margin) & (closest < start - 1e-9)).any())
 
     def nearest_free(
         self, p: Point, window: tuple[int, int, int, int] | None = None

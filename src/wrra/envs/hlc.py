@@ -333,6 +333,7 @@ class Controller:
             route = m.place.plan((m.pose.x, m.pose.y), goal)
             if route is None:
                 raise _Failed("no_route", f"no free path to {_fmt(goal)} on the costmap")
+            m.routes.append(route)
             status = drive(m, route, stop)
             if status != "stalled":
                 return status

@@ -102,6 +102,28 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
     only if the robot truly is in a room of the target type. Truncated after
     ``max_behaviors`` steps.
 
+    ## Behavior failures
+    ``info["outcome"]`` is ``"succeeded"``, ``"failed"`` or ``"timed_out"`` (``None``
+    after a reset or an inapplicable behavior); ``info["failure"]`` says why a behavior
+    did not succeed (see :data:`wrra.envs.hlc.FAILURES`):
+
+    | reason | meaning |
+    |---|---|
+    | ``timeout`` | the behavior's tick limit was reached |
+    | ``blocked`` | progress stopped and every recovery (back off, rotate, replan) failed |
+    | ``no_route`` | the local costmap holds no free path to the goal |
+    | ``not_visible`` | the door was not seen in this place |
+    | ``not_at_door`` | ``goToNextPlace`` needs the robot at the front of the door, facing it |
+    | ``missed`` | the drive ended, but not at the front of the door |
+    | ``not_through`` | the robot did not get beyond the door |
+    | ``no_door`` | ``findDoor`` saw no door that is new or not ignored |
+    | ``nothing_seen`` | ``exploration`` saw no object |
+
+    The behaviors plan on what the robot sensed in the current place (laser hits and
+    door detections), steering by the pose source handed to their
+    :class:`~wrra.envs.hlc.Controller` (``env.controller``); ``env.last_result`` is
+    the last behavior's :class:`~wrra.perception.detections.BehaviorResult`.
+
     ## Arguments
     - ``layout``: a preset name, a JSON path or a :class:`HouseLayout` (fixed house).
     - ``family``: ``"train"`` or ``"eval"`` (a generated house per reset); exactly one
@@ -169,6 +191,7 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
         self.layout: HouseLayout | None = None
         self.world = None
         self.controller = None
+        self.last_result: BehaviorResult | None = None
         self.perception = None
         self._situation = Situation()
         self._n_behaviors = 0
@@ -282,6 +305,7 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
         self.world = World(layout, self.world_config, rng=np.random.default_rng(world_seed))
         # The behaviors steer by this pose source (the odometer here).
         self.controller = Controller(self.world, OdometerPose(self.world))
+        self.last_result = None
         self.perception = SituationInference(OmicsKB.load(), target=layout.target)
         self._situation = self.perception.reset(self.world.sense())
         self._n_behaviors = 0
@@ -305,6 +329,7 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
         else:
             result = self._run(behavior)
             self._situation = self.perception.update(behavior, result)
+        self.last_result = result
         terminated = self.perception.is_terminal
         if terminated:
             if self._true_room_class() == self.layout.target:

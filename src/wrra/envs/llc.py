@@ -67,6 +67,8 @@ class Motion:
         self.crossed: str | None = None
         #: The recovery steps taken, in order (``back_off``, ``rotate``, ``replan``).
         self.recoveries: list[str] = []
+        #: The routes planned, in order (each a tuple of waypoints).
+        self.routes: list[tuple[Point, ...]] = []
         #: Called after every tick (a behavior watching its pose), or ``None``.
         self.on_tick: Callable[[], None] | None = None
         c = self.config

@@ -63,12 +63,15 @@ def door_graph(layout: HouseLayout) -> nx.Graph:
     return graph
 
 
-def oracle_route(layout: HouseLayout, target: str | None = None) -> OracleRoute:
+def oracle_route(
+    layout: HouseLayout, target: str | None = None, avoid: frozenset[str] = frozenset()
+) -> OracleRoute:
     """The shortest route from the start pose into the nearest room of class ``target``.
 
     Args:
         layout: a valid layout.
         target: a room class; ``None`` means ``layout.target``.
+        avoid: doors the route must not pass (the next-best route when one failed).
 
     Raises:
         LayoutError: no room of the target class, or none reachable.
@@ -97,7 +100,7 @@ def oracle_route(layout: HouseLayout, target: str | None = None) -> OracleRoute:
 
     def leave(node: tuple[str, str] | str, room_id: str, here: Point, came_by: str) -> None:
         for d in layout.doors_of(room_id):
-            if d.id == came_by:
+            if d.id == came_by or d.id in avoid:
                 continue
             nxt = layout.other_room(d.id, room_id)
             f = front[(d.id, room_id)]

@@ -13,14 +13,14 @@ import math
 import os
 import tempfile
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from wrra.errors import WrraError
 
-if TYPE_CHECKING:
-    from wrra.envs.world import World
+# A wrra.envs.world.World; not imported, since the world imports this module to draw.
+World = Any
 
 __all__ = ["HumanWindow", "MissingExtraError", "render_episode", "render_world", "save_png"]
 

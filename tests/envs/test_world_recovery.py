@@ -1,0 +1,116 @@
+"""Recovery as move_base has it, and every failure reason the behaviors report."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from houses import hallway_house, kitchen_house, two_doors
+
+from wrra.baselines.agents import OracleAgent, run_episodes
+from wrra.envs.config import WorldConfig
+from wrra.envs.geometry import point_box_distance
+from wrra.envs.hlc import FAILURES, Controller
+from wrra.envs.house_env import HouseEnv
+from wrra.envs.layout import HouseObject
+from wrra.envs.world import World
+from wrra.perception.detections import Outcome
+
+# A box just east of the robot's start: the disc (0.25 m at x = 1.0) touches it.
+WEDGE = HouseObject("box1", "Sideboard", "a", (1.65, 1.0, 0.0), (0.8, 1.4))
+
+
+#: A drive too weak to move the robot (it still turns): every drive stalls.
+STUCK = WorldConfig(drive_max_force_n=1e-3)
+
+
+def test_a_robot_wedged_against_furniture_gets_out():
+    world = World(two_doors([WEDGE], start=(1.0, 1.0, 0.0)))
+    robot = Controller(world)
+    assert robot.find_door(ignore=frozenset({"d2"})).succeeded
+    result = robot.go_to_door("d1")
+    assert result.succeeded, result.message
+    path = np.asarray(world.trajectory)
+    boxes = np.array([[1.65, 1.0, 0.4, 0.7, 0.0]])
+    assert point_box_distance(path[:, 0], path[:, 1], boxes).min() > 0.25 - 0.01
+
+
+def test_recovery_backs_off_rotates_and_replans_in_that_order_then_fails_blocked():
+    world = World(two_doors(start=(2.0, 2.0, 0.0)), STUCK)
+    robot = Controller(world)
+    result = robot.go_to_door("d1")
+    assert result.outcome is Outcome.FAILED and result.failure == "blocked"
+    steps = robot.last_motion.recoveries
+    assert steps == ["back_off", "rotate", "replan"] * world.config.recovery_attempts
+    assert len(robot.last_motion.routes) == world.config.recovery_attempts + 1
+
+
+def test_a_blocked_attempt_is_not_repeated_from_the_same_pose():
+    world = World(two_doors(start=(2.0, 2.0, 0.0)), STUCK)
+    robot = Controller(world)
+    first = robot.go_to_door("d1")
+    assert first.failure == "blocked"
+    first_routes = robot.last_motion.routes
+    robot.go_to_door("d1")
+    # The spots that blocked stay marked: every later plan goes another way.
+    assert robot.last_motion.routes[0] not in first_routes
+    assert len(set(first_routes)) == len(first_routes)
+
+
+def test_every_failure_reason_is_reachable():
+    reasons = {}
+
+    def record(result):
+        assert result.outcome is not Outcome.SUCCEEDED
+        reasons[result.failure] = result
+
+    # timeout: a tick limit too short for a turn.
+    record(Controller(World(two_doors(), WorldConfig(explore_max_ticks=5))).explore())
+    # blocked: the drive is too weak to move the robot.
+    record(Controller(World(two_doors(start=(2.0, 2.0, 0.0)), STUCK)).go_to_door("d1"))
+    # no_route: furniture stands on the door's front point.
+    block = HouseObject("box1", "Sideboard", "a", (3.3, 1.0, 0.0), (0.5, 1.6))
+    record(Controller(World(two_doors([block], start=(1.5, 1.0, 0.0)))).go_to_door("d1"))
+    # not_visible: a door never seen here; not_at_door: seen, but far from its front.
+    robot = Controller(World(two_doors(start=(2.0, 2.0, math.pi))))
+    record(robot.go_to_door("d1"))
+    robot = Controller(World(two_doors(start=(2.0, 2.0, 0.0))))
+    record(robot.pass_door("d1"))
+    # missed: the front is reached only within the goal tolerance, not the door's.
+    cfg = WorldConfig(at_door_distance_m=0.01)
+    record(Controller(World(two_doors(start=(2.0, 2.0, 0.0)), cfg)).go_to_door("d1"))
+    # not_through: passing ends too close to the door to be beyond it.
+    cfg = WorldConfig(pass_depth_m=0.1)
+    robot = Controller(World(two_doors(start=(2.0, 2.0, 0.0)), cfg))
+    assert robot.go_to_door("d1").succeeded
+    record(robot.pass_door("d1"))
+    # no_door: every door ignored; nothing_seen: an empty room.
+    record(Controller(World(two_doors())).find_door(ignore=frozenset({"d1", "d2"})))
+    record(Controller(World(two_doors())).explore())
+    assert set(reasons) == set(FAILURES)
+    assert reasons["timeout"].outcome is Outcome.TIMED_OUT
+    assert all(r.message for r in reasons.values())
+
+
+def test_failure_reasons_reach_the_env_info_and_are_documented():
+    env = HouseEnv(layout=two_doors(start=(2.0, 2.0, 0.0)).validate())
+    _, info = env.reset(seed=0)
+    assert info["failure"] is None
+    _, _, _, _, info = env.step("findDoor()")
+    _, _, _, _, info = env.step("exploration()")
+    assert info["outcome"] == "failed" and info["failure"] == "nothing_seen"
+    for reason in FAILURES:
+        assert f"``{reason}``" in HouseEnv.__doc__
+
+
+def test_the_oracle_solves_the_long_kitchen_and_the_long_hallway():
+    for layout in (kitchen_house(), hallway_house()):
+        (record,) = run_episodes(HouseEnv(layout=layout), OracleAgent(), 1)
+        assert record.success, layout.name
+
+
+def test_exploring_the_long_hallway_sees_both_ends():
+    world = World(hallway_house())
+    result = Controller(world).explore()
+    assert result.succeeded
+    assert {o.object_id for o in result.objects_seen} == {"plant1", "plant2", "rack1"}
