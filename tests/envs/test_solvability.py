@@ -5,9 +5,11 @@ from __future__ import annotations
 
 import pytest
 
+from wrra.cli import main
 from wrra.envs.hlc import Controller
 from wrra.envs.oracle import oracle_route
 from wrra.envs.presets import PRESETS, load_preset
+from wrra.envs.solvability import HouseResult, SolvabilityReport, format_report, run_solvability
 from wrra.envs.world import World
 
 
@@ -29,3 +31,36 @@ def test_preset_is_solved_by_the_oracle_route(name):
         assert passed.crossed_door == door
     assert world.current_room() == route.rooms[-1]
     assert layout.room(world.current_room()).room_class == layout.target
+
+
+def test_generated_eval_houses_are_solved_by_the_oracle():
+    report = run_solvability("eval", 3)
+    assert report.counts("oracle") == {"solved": 3, "rejected": 0, "failed": 0}
+    paper = report.counts("paper")
+    assert sum(paper.values()) == 3 and paper["rejected"] == 0
+    assert {r.name for r in report.results} == {"eval-0", "eval-1", "eval-2"}
+
+
+def test_the_report_names_each_failure_and_rejection():
+    report = SolvabilityReport(
+        "stress",
+        2,
+        (
+            HouseResult(0, "", "", "rejected", "doors[0].width: door 'd1' is too narrow"),
+            HouseResult(1, "stress-1", "oracle", "failed", "truncated after 60 behaviors"),
+            HouseResult(1, "stress-1", "paper", "solved", "", 9),
+        ),
+    )
+    assert report.counts("oracle") == {"solved": 0, "rejected": 1, "failed": 1}
+    assert report.counts("paper") == {"solved": 1, "rejected": 1, "failed": 0}
+    text = format_report(report)
+    assert "- house 0: doors[0].width: door 'd1' is too narrow" in text
+    assert "- oracle, house 1 (stress-1): truncated after 60 behaviors" in text
+
+
+def test_command_reports_counts_and_rejects_an_unknown_family(capsys):
+    assert main(["bench", "solvability", "--family", "eval", "--houses", "2"]) == 0
+    out = capsys.readouterr().out
+    assert "| oracle | 2 | 0 | 0 |" in out
+    assert main(["bench", "solvability", "--family", "nope", "--houses", "2"]) == 2
+    assert "unknown family 'nope'" in capsys.readouterr().err

@@ -6,6 +6,7 @@ import argparse
 import json
 
 from wrra.cli import CommandError
+from wrra.commands._checks import non_negative_int, positive_int
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -40,6 +41,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     world.add_argument(
         "--vector-steps", type=int, default=200, help="env steps for the AsyncVectorEnv rows"
     )
+    sol = sub.add_parser("solvability", help="generated houses: solved, rejected, failed")
+    sol.add_argument("--family", required=True, help="a generator family (train, eval, ...)")
+    sol.add_argument("--houses", type=positive_int, default=100, help="houses (default 100)")
+    sol.add_argument("--start", type=non_negative_int, default=0, help="first house's seed")
+    sol.add_argument("--max-behaviors", type=positive_int, default=60)
     sarsa = sub.add_parser("sarsa", help="SARSA step cost against a plain reference")
     sarsa.add_argument("--steps", type=int, default=20000)
 
@@ -121,6 +127,18 @@ def run(args: argparse.Namespace) -> int:
 
         rows = run_world_benchmark(vector_steps=args.vector_steps)
         print(json.dumps(rows, indent=2) if args.json else _table(rows))
+        return 0
+    if name == "solvability":
+        from wrra.envs.solvability import format_report, run_solvability
+        from wrra.errors import LayoutError
+
+        try:
+            report = run_solvability(
+                args.family, args.houses, start=args.start, max_behaviors=args.max_behaviors
+            )
+        except LayoutError as exc:
+            raise CommandError(str(exc)) from exc
+        print(format_report(report))
         return 0
     from wrra.relational.bench import sarsa_step_cost
 
