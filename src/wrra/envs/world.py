@@ -126,10 +126,20 @@ class World:
         self._vmax = c.max_linear_speed_mps
         self._wmax = c.max_angular_speed_radps
         self._window = None
+        # A noise-free odometer read every tick is the pose itself: read when asked.
+        self._odom_live = (
+            self._p_odom == 1 and c.odometer_noise_m == 0 and c.odometer_noise_rad == 0
+        )
+        self._odom_at = -1
         t = getattr(self, "total_ticks", 0)
-        periods = (self._p_laser, self._p_obj, self._p_door, self._p_odom)
-        self._next_frame = min((t // p + 1) * p for p in periods)
+        self._periods = (self._p_laser, self._p_obj, self._p_door) + (
+            () if self._odom_live else (self._p_odom,)
+        )
+        self._next_frame = min((t // p + 1) * p for p in self._periods)
         self._space, self._body, self._control = self._build_space()
+        # What the control body was last set to (see _pull).
+        self._aim_v = self._aim_w = 0.0
+        self._turned = False
         if hasattr(self, "_room"):
             self._set_room(self._room)
 
@@ -190,31 +200,48 @@ class World:
         space.add(body, disc, control, pivot, gear)
         return space, body, control
 
+    def _pull(self, v: float, w: float) -> None:
+        """Set the control body's velocity for the command ``(v, w)`` and step.
+
+        The control body is re-aimed along the robot's heading only when the speed
+        changed or the robot turned since the last aim: a straight drive or a turn in
+        place sets nothing, so a tick costs little more than the step.
+        """
+        if v != self._aim_v or (v != 0.0 and self._turned):
+            a = self._body.angle
+            self._control.velocity = (v * math.cos(a), v * math.sin(a))
+            self._aim_v = v
+            self._turned = False
+        if w != self._aim_w:
+            self._control.angular_velocity = w
+            self._aim_w = w
+        if w != 0.0:
+            self._turned = True
+        if self._substeps == 1:
+            self._space.step(self._h)
+        else:
+            for _ in range(self._substeps):
+                self._space.step(self._h)
+
     def __getstate__(self) -> dict[str, Any]:
         return {k: v for k, v in self.__dict__.items() if k not in _DERIVED}
 
     def __setstate__(self, state: dict[str, Any]) -> None:
         self.__dict__.update(state)
         self._attach()
-        body, control, step, h, n = (
-            self._body,
-            self._control,
-            self._space.step,
-            self._h,
-            self._substeps,
-        )
+        pull = self._pull
         for v, w in zip(self._log_v, self._log_w, strict=True):
-            a = body.angle
-            control.velocity = (v * math.cos(a), v * math.sin(a))
-            control.angular_velocity = w
-            for _ in range(n):
-                step(h)
+            pull(v, w)
 
     # -- the robot interface ---------------------------------------------------------
 
     @property
     def odometer(self) -> Pose:
         """The latest odometer reading."""
+        if self._odom_live and self._odom_at != self.total_ticks:
+            x, y = self._body.position
+            self._odom = Pose(x, y, wrap_angle(self._body.angle))
+            self._odom_at = self.total_ticks
         return self._odom
 
     @property
@@ -273,7 +300,9 @@ class World:
 
     def percept(self) -> Percept:
         """The latest reading of every sensor, without reading them again."""
-        return Percept(self._objects, self._doors, self._odom, self.at_door(), self._laser.copy())
+        return Percept(
+            self._objects, self._doors, self.odometer, self.at_door(), self._laser.copy()
+        )
 
     def tick(self, v: float, w: float) -> bool:
         """Advance one control tick commanding forward speed ``v`` and turning rate ``w``.
@@ -292,15 +321,8 @@ class World:
         w = self._w = self._w + (dwm if dw > dwm else -dwm if dw < -dwm else dw)
         self._log_v.append(v)
         self._log_w.append(w)
-        body, control = self._body, self._control
-        a = body.angle
-        control.velocity = (v * math.cos(a), v * math.sin(a))
-        control.angular_velocity = w
-        if self._substeps == 1:
-            self._space.step(self._h)
-        else:
-            for _ in range(self._substeps):
-                self._space.step(self._h)
+        self._pull(v, w)
+        body = self._body
         x, y = body.position
         px, py = self.trajectory[-1]
         self.path_length += math.hypot(x - px, y - py)
@@ -311,9 +333,8 @@ class World:
             self._moved_room(x, y)
         if t < self._next_frame:
             return False
-        periods = (self._p_laser, self._p_obj, self._p_door, self._p_odom)
-        self._next_frame = min((t // p + 1) * p for p in periods)
-        if t % self._p_odom == 0:
+        self._next_frame = min((t // p + 1) * p for p in self._periods)
+        if not self._odom_live and t % self._p_odom == 0:
             self._odom = self._sensors.odometer(x, y, body.angle, self.rng)
         lz, ob, do = t % self._p_laser == 0, t % self._p_obj == 0, t % self._p_door == 0
         if lz or ob or do:
@@ -412,7 +433,7 @@ class World:
 _DERIVED = frozenset(
     {"_geo", "_sensors", "_body", "_control", "_window", "_p_obj", "_p_door", "_p_laser"}
     | {"_p_odom", "_h", "_dv", "_dw", "_vmax", "_wmax", "_next_frame", "_room_box", "_space"}
-    | {"_substeps"}
+    | {"_substeps", "_aim_v", "_aim_w", "_turned", "_odom_live", "_odom_at", "_periods"}
 )
 
 
