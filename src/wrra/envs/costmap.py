@@ -95,6 +95,8 @@ class LocalMap:
         self._grid_key: tuple[int, int, int, int, int] | None = None
         self._grid: np.ndarray = np.zeros((0, 0))
         self._version = 0
+        self._walls: dict[tuple[str, float, float], np.ndarray | None] = {}
+        self._walls_version = 0
 
     # -- what was sensed ---------------------------------------------------------
 
@@ -167,26 +169,36 @@ class LocalMap:
         cx, cy = est.center
         toward = np.array([robot_xy[0] - cx, robot_xy[1] - cy])
         normal = toward / max(float(np.hypot(*toward)), 1e-9)
-        pts = self.points
-        if len(pts) >= _MIN_WALL_HITS:
-            rel = pts - (cx, cy)
-            dist = np.hypot(rel[:, 0], rel[:, 1])
-            ring = rel[(dist >= _WALL_RING_M[0]) & (dist <= _WALL_RING_M[1])]
-            if len(ring) >= _MIN_WALL_HITS:
-                dirs = ring / np.hypot(ring[:, 0], ring[:, 1])[:, None]
-                # Perpendicular distance of every hit to the line along every candidate.
-                off = np.abs(
-                    ring[:, 0][None, :] * dirs[:, 1:2] - ring[:, 1][None, :] * dirs[:, 0:1]
-                )
-                inliers = off < _WALL_INLIER_M
-                best = int(np.argmax(inliers.sum(axis=1)))
-                chosen = ring[inliers[best]]
-                if len(chosen) >= _MIN_WALL_HITS:
-                    n = _fit_normal(chosen)
-                    if n @ toward < 0:
-                        n = -n
-                    normal = n
+        # The wall fit depends on the hits and the door's centre only.
+        if self._walls_version != self._version:
+            self._walls, self._walls_version = {}, self._version
+        key = (door_id, round(cx, 3), round(cy, 3))
+        if key not in self._walls:
+            self._walls[key] = self._wall_normal(cx, cy)
+        wall = self._walls[key]
+        if wall is not None:
+            n = wall if wall @ toward >= 0 else -wall
+            return (cx, cy), (float(n[0]), float(n[1]))
         return (cx, cy), (float(normal[0]), float(normal[1]))
+
+    def _wall_normal(self, cx: float, cy: float) -> np.ndarray | None:
+        """A unit normal of the wall line through the hits around ``(cx, cy)``."""
+        pts = self.points
+        if len(pts) < _MIN_WALL_HITS:
+            return None
+        rel = pts - (cx, cy)
+        dist = np.hypot(rel[:, 0], rel[:, 1])
+        ring = rel[(dist >= _WALL_RING_M[0]) & (dist <= _WALL_RING_M[1])]
+        if len(ring) < _MIN_WALL_HITS:
+            return None
+        dirs = ring / np.hypot(ring[:, 0], ring[:, 1])[:, None]
+        # Perpendicular distance of every hit to the line along every candidate.
+        off = np.abs(ring[:, 0][None, :] * dirs[:, 1:2] - ring[:, 1][None, :] * dirs[:, 0:1])
+        inliers = off < _WALL_INLIER_M
+        chosen = ring[inliers[int(np.argmax(inliers.sum(axis=1)))]]
+        if len(chosen) < _MIN_WALL_HITS:
+            return None
+        return _fit_normal(chosen)
 
     # -- planning ------------------------------------------------------------------
 
