@@ -4,7 +4,8 @@ Figures from one run (``wrra bench world`` and ``benchmarks/bench_world.py`` pri
 them):
 
 * the reference: one bare ``space.step`` of the world's own space (walls, furniture,
-  the robot and its drive joints), nothing else;
+  the robot and its drive joints), nothing else, averaged over states taken along
+  the behavior cycle below;
 * one world tick without sensors and one with every sensor at its configured rate,
   replaying the velocity commands of the behavior cycle below;
 * whole behaviors on a preset: an oracle-like cycle of ``find_door``,
@@ -27,14 +28,17 @@ from wrra.envs.layout import HouseLayout
 
 __all__ = ["run_world_benchmark"]
 
+#: The bare-step reference is timed at a state every this many ticks of the cycle.
+_REFERENCE_EVERY = 50
 
-def _time_per_call(fn: Any, calls: int, repeats: int) -> float:
-    """Best-of-``repeats`` seconds per call of ``fn`` over ``calls`` calls."""
+
+def _time_per_call(fn: Any, calls: int, repeats: int, *args: Any) -> float:
+    """Best-of-``repeats`` seconds per call of ``fn(*args)`` over ``calls`` calls."""
     best = float("inf")
     for _ in range(repeats):
         t0 = time.perf_counter()
         for _ in range(calls):
-            fn()
+            fn(*args)
         best = min(best, (time.perf_counter() - t0) / calls)
     return best
 
@@ -153,13 +157,6 @@ def run_world_benchmark(
     layout = load_preset(preset) if isinstance(preset, str) else preset
     cfg = config if config is not None else WorldConfig()
 
-    # Reference: a bare step of the same space, the robot turning in place.
-    ref_world = World(layout, cfg, rng=np.random.default_rng(seed))
-    for _ in range(10):
-        ref_world.tick(0.0, cfg.max_angular_speed_radps)
-    space, h = ref_world.space, cfg.dt_s / cfg.substeps
-    bare = _time_per_call(lambda: space.step(h), ticks, repeats)
-
     route = oracle_route(layout).doors
     snapshot = pickle.dumps(World(layout, cfg, rng=np.random.default_rng(seed)))
     quiet = pickle.dumps(World(layout, _no_sensors(cfg), rng=np.random.default_rng(seed)))
@@ -171,6 +168,21 @@ def run_world_benchmark(
     record = recorder.tick
     recorder.tick = lambda v, w: (commands.append((v, w)), record(v, w))[1]  # type: ignore[method-assign]
     _behavior_cycle(recorder, layout, route)
+    states: list[bytes] = []
+    walker = pickle.loads(snapshot)
+    for i, (v, w) in enumerate(commands):
+        if i % _REFERENCE_EVERY == 0:
+            states.append(pickle.dumps(walker))
+        walker.tick(v, w)
+    # Reference: bare steps of the same space at states along that cycle (a step's
+    # cost depends on what lies near the robot), each continuing the robot's motion.
+    h = cfg.dt_s / cfg.substeps
+    calls = max(1, ticks // len(states))
+    bare = float(
+        np.mean(
+            [_time_per_call(pickle.loads(state).space.step, calls, repeats, h) for state in states]
+        )
+    )
     tick = _replay_ticks(snapshot, commands, repeats)
     tick_quiet = _replay_ticks(quiet, commands, repeats)
     _behavior_cycle(pickle.loads(snapshot), layout, route)  # warm the planner caches

@@ -105,14 +105,12 @@ class LocalMap:
         if not len(points):
             return
         points = np.asarray(points, dtype=float)
-        cells = np.floor(points / CELL_M).astype(np.int64).tolist()
+        cells = np.floor(points / CELL_M).astype(np.int64)
         # One point per obstacle cell keeps the clearance checks short.
-        keep = []
-        for k, (i, j) in enumerate(cells):
-            if (i, j) not in self._cells:
-                self._cells.add((i, j))
-                keep.append(k)
+        _, first = np.unique(cells, axis=0, return_index=True)
+        keep = [k for k in first.tolist() if (cells[k, 0], cells[k, 1]) not in self._cells]
         if keep:
+            self._cells.update(map(tuple, cells[keep].tolist()))
             self._hits.append(points[keep])
             self._version += 1
 

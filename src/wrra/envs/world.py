@@ -137,6 +137,7 @@ class World:
         )
         self._next_frame = min((t // p + 1) * p for p in self._periods)
         self._space, self._body, self._control = self._build_space()
+        self._io = _BodyIO(self._body, self._control)
         # What the control body was last set to (see _pull).
         self._aim_v = self._aim_w = 0.0
         self._turned = False
@@ -207,13 +208,14 @@ class World:
         changed or the robot turned since the last aim: a straight drive or a turn in
         place sets nothing, so a tick costs little more than the step.
         """
+        io = self._io
         if v != self._aim_v or (v != 0.0 and self._turned):
-            a = self._body.angle
-            self._control.velocity = (v * math.cos(a), v * math.sin(a))
+            a = io.angle()
+            io.set_velocity((v * math.cos(a), v * math.sin(a)))
             self._aim_v = v
             self._turned = False
         if w != self._aim_w:
-            self._control.angular_velocity = w
+            io.set_spin(w)
             self._aim_w = w
         if w != 0.0:
             self._turned = True
@@ -239,8 +241,8 @@ class World:
     def odometer(self) -> Pose:
         """The latest odometer reading."""
         if self._odom_live and self._odom_at != self.total_ticks:
-            x, y = self._body.position
-            self._odom = Pose(x, y, wrap_angle(self._body.angle))
+            x, y = self._io.position()
+            self._odom = Pose(x, y, wrap_angle(self._io.angle()))
             self._odom_at = self.total_ticks
         return self._odom
 
@@ -323,7 +325,7 @@ class World:
         self._log_w.append(w)
         self._pull(v, w)
         body = self._body
-        x, y = body.position
+        x, y = self._io.position()
         px, py = self.trajectory[-1]
         self.path_length += math.hypot(x - px, y - py)
         self.trajectory.append((x, y))
@@ -433,8 +435,40 @@ class World:
 _DERIVED = frozenset(
     {"_geo", "_sensors", "_body", "_control", "_window", "_p_obj", "_p_door", "_p_laser"}
     | {"_p_odom", "_h", "_dv", "_dw", "_vmax", "_wmax", "_next_frame", "_room_box", "_space"}
-    | {"_substeps", "_aim_v", "_aim_w", "_turned", "_odom_live", "_odom_at", "_periods"}
+    | {"_substeps", "_io", "_aim_v", "_aim_w", "_turned", "_odom_live", "_odom_at"}
+    | {"_periods"}
 )
+
+
+class _BodyIO:
+    """Fast access to the robot's position and heading and the control body's
+    velocities, through pymunk's cffi binding of chipmunk when pymunk exposes it
+    (``Body.position`` builds a ``Vec2d`` per call, the largest cost of a tick after
+    the step itself); through the public properties otherwise."""
+
+    def __init__(self, body: Any, control: Any) -> None:
+        try:
+            from pymunk._chipmunk_cffi import lib
+
+            b, c = body._body, control._body
+            get_pos, get_angle = lib.cpBodyGetPosition, lib.cpBodyGetAngle
+            set_vel, set_spin = lib.cpBodySetVelocity, lib.cpBodySetAngularVelocity
+            get_pos(b)
+        except (ImportError, AttributeError, TypeError):  # another pymunk: the public way
+            self.position = lambda: tuple(body.position)
+            self.angle = lambda: body.angle
+            self.set_velocity = lambda vel: setattr(control, "velocity", vel)
+            self.set_spin = lambda w: setattr(control, "angular_velocity", w)
+            return
+
+        def position() -> tuple[float, float]:
+            p = get_pos(b)
+            return (p.x, p.y)
+
+        self.position = position
+        self.angle = lambda: get_angle(b)
+        self.set_velocity = lambda vel: set_vel(c, vel)
+        self.set_spin = lambda w: set_spin(c, w)
 
 
 def _corners(o: Any) -> list[tuple[float, float]]:
