@@ -84,7 +84,7 @@ class LocalMap:
 
     def __init__(self, inflation_m: float) -> None:
         self.inflation_m = float(inflation_m)
-        self._cells: set[tuple[int, int]] = set()
+        self._cells: set[int] = set()  # obstacle cells, as :func:`_cell_keys`
         self._hits: list[np.ndarray] = []
         self._points: np.ndarray = np.zeros((0, 2))
         self.doors: dict[str, DoorEstimate] = {}
@@ -105,12 +105,15 @@ class LocalMap:
         if not len(points):
             return
         points = np.asarray(points, dtype=float)
-        cells = np.floor(points / CELL_M).astype(np.int64)
+        keys = _cell_keys(np.floor(points / CELL_M).astype(np.int64))
         # One point per obstacle cell keeps the clearance checks short.
-        _, first = np.unique(cells, axis=0, return_index=True)
-        keep = [k for k in first.tolist() if (cells[k, 0], cells[k, 1]) not in self._cells]
+        unique, first = np.unique(keys, return_index=True)
+        cells = self._cells
+        keep = [
+            k for key, k in zip(unique.tolist(), first.tolist(), strict=True) if key not in cells
+        ]
         if keep:
-            self._cells.update(map(tuple, cells[keep].tolist()))
+            cells.update(keys[keep].tolist())
             self._hits.append(points[keep])
             self._version += 1
 
@@ -225,7 +228,8 @@ class LocalMap:
         i0, j0, i1, j1 = window
         occupied = np.zeros((j1 - j0, i1 - i0), dtype=bool)
         if self._cells:
-            cells = np.array(sorted(self._cells))
+            keys = np.fromiter(self._cells, dtype=np.int64, count=len(self._cells))
+            cells = np.stack([keys // _KEY_SPAN - _KEY_OFFSET, keys % _KEY_SPAN - _KEY_OFFSET], 1)
             ok = (cells[:, 0] >= i0) & (cells[:, 0] < i1) & (cells[:, 1] >= j0) & (cells[:, 1] < j1)
             occupied[cells[ok, 1] - j0, cells[ok, 0] - i0] = True
         if occupied.any():
@@ -352,6 +356,16 @@ class LocalMap:
         lo = np.percentile(pts, 2, axis=0)
         hi = np.percentile(pts, 98, axis=0)
         return (float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1]))
+
+
+#: Cell indices are offset and packed into one integer key (|index| < 2**20 cells).
+_KEY_OFFSET = 2**20
+_KEY_SPAN = 2**21
+
+
+def _cell_keys(cells: np.ndarray) -> np.ndarray:
+    """One integer per cell ``(i, j)`` of ``cells (N, 2)``."""
+    return (cells[:, 0] + _KEY_OFFSET) * _KEY_SPAN + (cells[:, 1] + _KEY_OFFSET)
 
 
 def _fit_normal(points: np.ndarray) -> np.ndarray:
