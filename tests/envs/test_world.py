@@ -196,3 +196,26 @@ def test_config_round_trips_and_stays_frozen():
         cfg.dt_s = 1.0  # type: ignore[misc]
     # 10/3 Hz at 20 Hz ticks is every 6th tick.
     assert WorldConfig().period_ticks(10.0 / 3.0) == 6
+
+
+def test_the_public_body_access_gives_the_same_trajectory(monkeypatch):
+    """World reads the body through pymunk's cffi binding when it can; without it
+    (another pymunk) the public properties give the same physics."""
+    import builtins
+
+    real_import = builtins.__import__
+
+    def no_cffi(name, *args, **kwargs):
+        if name == "pymunk._chipmunk_cffi":
+            raise ImportError(name)
+        return real_import(name, *args, **kwargs)
+
+    runs = []
+    for patched in (False, True):
+        if patched:
+            monkeypatch.setattr(builtins, "__import__", no_cffi)
+        world = World(two_rooms(start=(3.0, 1.0, 0.2)))
+        for k in range(120):
+            world.tick(0.6, 0.8 if k % 30 < 15 else -0.8)
+        runs.append(world.trajectory)
+    assert runs[0] == runs[1]
