@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -12,7 +13,7 @@ from wrra.envs.config import WorldConfig
 from wrra.envs.geometry import point_box_distance
 from wrra.envs.hlc import FAILURES, Controller
 from wrra.envs.house_env import HouseEnv
-from wrra.envs.layout import HouseObject
+from wrra.envs.layout import MIN_DOOR_WIDTH, HouseObject
 from wrra.envs.world import World
 from wrra.perception.detections import Outcome
 
@@ -107,6 +108,21 @@ def test_the_oracle_solves_the_long_kitchen_and_the_long_hallway():
     for layout in (kitchen_house(), hallway_house()):
         (record,) = run_episodes(HouseEnv(layout=layout), OracleAgent(), 1)
         assert record.success, layout.name
+
+
+def test_the_oracle_passes_doors_of_the_smallest_valid_width():
+    layout = kitchen_house()
+    narrow = tuple(dataclasses.replace(d, width=MIN_DOOR_WIDTH) for d in layout.doors)
+    layout = dataclasses.replace(layout, doors=narrow).validate()
+    (record,) = run_episodes(HouseEnv(layout=layout), OracleAgent(), 1)
+    assert record.success
+    assert [str(a) for a in record.actions] == [
+        "exploration()",
+        "goToDoor(d1)",
+        "goToNextPlace(p2)",
+        "goToDoor(d2)",
+        "goToNextPlace(p3)",
+    ]
 
 
 def test_exploring_the_long_hallway_sees_both_ends():

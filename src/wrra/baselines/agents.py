@@ -36,6 +36,7 @@ class OracleAgent:
 
     def __init__(self) -> None:
         self._last: Atom | None = None
+        self._last_door: str | None = None
         self._failures: dict[tuple[str | None, Atom], int] = {}
         self._avoid: set[str] = set()
 
@@ -48,15 +49,15 @@ class OracleAgent:
         result = base.last_result
         here = base.world.current_room()
         if result is None and self._last is not None and base.world.total_ticks == 0:
-            self._last, self._failures, self._avoid = None, {}, set()  # a new episode
+            self._last, self._last_door = None, None  # a new episode
+            self._failures, self._avoid = {}, set()
         if result is not None and result.failure is not None and self._last is not None:
             key = (here, self._last)
             self._failures[key] = self._failures.get(key, 0) + 1
-            door = self._door_of(base, self._last)
-            if self._failures[key] >= 2 and door is not None:
-                self._avoid.add(door)
+            if self._failures[key] >= 2 and self._last_door is not None:
+                self._avoid.add(self._last_door)
         if situation.holds("inUnknownRoom") and not base.perception.is_explored():
-            self._last = EXPLORATION
+            self._last, self._last_door = EXPLORATION, None
             return EXPLORATION
         pose = base.world.pose
         layout = replace(base.layout, start=Start(here, (pose.x, pose.y, pose.theta)))
@@ -65,27 +66,20 @@ class OracleAgent:
         except LayoutError:  # no route without the failed doors: try them again
             self._avoid = set()
             route = oracle_route(layout)
-        self._last = self._choose(base, route, valid)
+        self._last, self._last_door = self._choose(base, route, valid)
         return self._last
 
     @staticmethod
-    def _door_of(base: Any, behavior: Atom) -> str | None:
-        if behavior.predicate == "goToDoor":
-            return behavior.args[0]
-        if behavior.predicate == "goToNextPlace":
-            return base.perception.door_to(behavior.args[0])
-        return None
-
-    @staticmethod
-    def _choose(base: Any, route: Any, valid: tuple[Atom, ...]) -> Atom:
+    def _choose(base: Any, route: Any, valid: tuple[Atom, ...]) -> tuple[Atom, str | None]:
+        """The behavior toward the route's first door, and that door."""
         if not route.doors:
-            return EXPLORATION  # in a room of the target type: recognise it
+            return EXPLORATION, None  # in a room of the target type: recognise it
         door = route.doors[0]
         for b in valid:
             if b.predicate == "goToNextPlace" and base.perception.door_to(b.args[0]) == door:
-                return b
+                return b, door
         go = Atom("goToDoor", (door,))
-        return go if go in valid else FIND_DOOR
+        return (go, door) if go in valid else (FIND_DOOR, None)
 
 
 class PolicyAgent:

@@ -58,6 +58,8 @@ FAILURES: dict[str, str] = {
 _BLOCK_AHEAD_M = 0.1
 #: goToDoor replans when the door's estimated front moves this far (metres).
 _FRONT_MOVED_M = 0.1
+#: Clearance (metres) beside the disc that the laser guard keeps when passing a door.
+_DOOR_CLEARANCE_M = 0.01
 #: goToDoor refines its goal at most this many times.
 _MAX_REFINES = 4
 
@@ -261,6 +263,10 @@ class Controller:
                     self.place = new_place
 
             m.on_tick = watch
+            # Through a door the jambs stand beside the disc's path, within its usual
+            # clearance: the laser guard watches the disc's own width only.
+            m.corridor = c.robot_radius_m + min(c.clearance_m, _DOOR_CLEARANCE_M)
+            m.rescan()
             turn_to(m, heading)
             for attempt in range(c.recovery_attempts + 1):
                 # Through the door's centre, on its axis.

@@ -77,7 +77,9 @@ class Motion:
         self._fwd_cos = np.cos(angles[forward])
         self._fwd_sin = np.sin(angles[forward])
         self._forward = np.flatnonzero(forward)
-        self._corridor = c.robot_radius_m + c.clearance_m
+        #: Half width (metres) of the corridor ahead in which the laser guard stops
+        #: for obstacles: the disc plus its clearance.
+        self.corridor = c.robot_radius_m + c.clearance_m
         self._scans = -1
         self.front_free = c.laser_range_m
         self._front_free_at = 0.0
@@ -116,10 +118,15 @@ class Motion:
             c = self.config
             self.place.add_scan(here, robot.laser_angles, laser, c.laser_range_m)
             r = laser[self._forward]
-            ahead = np.where(np.abs(r * self._fwd_sin) < self._corridor, r * self._fwd_cos, np.inf)
+            ahead = np.where(np.abs(r * self._fwd_sin) < self.corridor, r * self._fwd_cos, np.inf)
             free = float(ahead.min(initial=c.laser_range_m + c.robot_radius_m))
             self.front_free = free - c.robot_radius_m
             self._front_free_at = self.path_length
+
+    def rescan(self) -> None:
+        """Take the latest laser scan again (after :attr:`corridor` changed)."""
+        self._scans = -1
+        self.perceive()
 
     def free_ahead(self) -> float:
         """Free metres ahead of the disc's edge: the last scan's, less the distance
