@@ -88,8 +88,11 @@ class LocalMap:
         self._hits: list[np.ndarray] = []
         self._points: np.ndarray = np.zeros((0, 2))
         self.doors: dict[str, DoorEstimate] = {}
+        self._open: list[np.ndarray] = []
         #: Spots where a drive stalled (see :meth:`mark_blocked`).
         self.blocked: list[Point] = []
+        #: Where the robot turned once around in this place.
+        self.looked_from: list[Point] = []
         #: Set once every look point of this place was visited by a door search.
         self.surveyed = False
         self._grid_key: tuple[int, int, int, int, int] | None = None
@@ -124,8 +127,16 @@ class LocalMap:
         ranges: np.ndarray,
         max_range: float,
     ) -> None:
-        """Add a laser scan taken at ``pose = (x, y, heading)``."""
+        """Add a laser scan taken at ``pose = (x, y, heading)``: its hits are
+        obstacles, the ends of its beams that hit nothing are frontier (space the
+        robot has not seen the end of)."""
         hit = ranges < max_range - 1e-6
+        if not hit.all():
+            a = pose[2] + angles[~hit]
+            ends = np.stack([pose[0] + max_range * np.cos(a), pose[1] + max_range * np.sin(a)], 1)
+            keys = _cell_keys(np.floor(ends / CELL_M).astype(np.int64))
+            _, first = np.unique(keys, return_index=True)
+            self._open.append(ends[first])
         if not hit.any():
             return
         a = pose[2] + angles[hit]
@@ -181,6 +192,15 @@ class LocalMap:
             n = wall if wall @ toward >= 0 else -wall
             return (cx, cy), (float(n[0]), float(n[1]))
         return (cx, cy), (float(normal[0]), float(normal[1]))
+
+    def wall_seen(self, door_id: str) -> bool:
+        """True when the door's normal comes from the laser hits of its wall (else
+        :meth:`door_frame` guesses it from where the robot stands)."""
+        est = self.doors.get(door_id)
+        if est is None:
+            return False
+        self.door_frame(door_id, est.center)
+        return self._walls.get((door_id, round(est.x, 3), round(est.y, 3))) is not None
 
     def _wall_normal(self, cx: float, cy: float) -> np.ndarray | None:
         """A unit normal of the wall line through the hits around ``(cx, cy)``."""
@@ -341,16 +361,44 @@ class LocalMap:
             way.append(prev)
         return (*way, goal)
 
-    def extent(self, robot_xy: Point) -> tuple[float, float, float, float] | None:
-        """The box ``(x0, y0, x1, y1)`` where the walls of this place were seen: the
-        bulk of the obstacle hits, leaving out those behind the wall of a known door
-        (seen through its gap, in the next place)."""
-        pts = self.points
+    def _here(self, pts: np.ndarray, robot_xy: Point) -> np.ndarray:
+        """``pts`` without those behind the wall of a known door (in the next place,
+        seen through the door's gap)."""
         for door_id in self.doors:
             frame = self.door_frame(door_id, robot_xy)
             if frame is not None and len(pts):
                 (cx, cy), (nx, ny) = frame
                 pts = pts[(pts[:, 0] - cx) * nx + (pts[:, 1] - cy) * ny > -_BEHIND_DOOR_M]
+        return pts
+
+    def frontier(self, robot_xy: Point, looked_from: list[Point], reach: float) -> Point | None:
+        """The nearest end of a beam that hit nothing in this place and that no full
+        turn at ``looked_from`` came within ``reach`` metres of, if any: where the
+        place goes on beyond what the robot has seen."""
+        if not self._open:
+            return None
+        ends = self._here(np.concatenate(self._open), robot_xy)
+        if len(ends) and self._cells:
+            # An end within a cell of an obstacle met the wall at the laser's range.
+            cells = np.floor(ends / CELL_M).astype(np.int64)
+            walls = np.fromiter(self._cells, dtype=np.int64, count=len(self._cells))
+            touching = np.zeros(len(ends), dtype=bool)
+            for di in (-2, -1, 0, 1, 2):
+                for dj in (-2, -1, 0, 1, 2):
+                    touching |= np.isin(_cell_keys(cells + np.array([di, dj])), walls)
+            ends = ends[~touching]
+        for q in looked_from:
+            ends = ends[np.hypot(ends[:, 0] - q[0], ends[:, 1] - q[1]) > reach]
+        if not len(ends):
+            return None
+        k = int(np.argmin(np.hypot(ends[:, 0] - robot_xy[0], ends[:, 1] - robot_xy[1])))
+        return (float(ends[k, 0]), float(ends[k, 1]))
+
+    def extent(self, robot_xy: Point) -> tuple[float, float, float, float] | None:
+        """The box ``(x0, y0, x1, y1)`` where the walls of this place were seen: the
+        bulk of the obstacle hits, leaving out those behind the wall of a known door
+        (seen through its gap, in the next place)."""
+        pts = self._here(self.points, robot_xy)
         if len(pts) < 8:
             return None
         lo = np.percentile(pts, 2, axis=0)

@@ -60,8 +60,14 @@ _BLOCK_AHEAD_M = 0.1
 _FRONT_MOVED_M = 0.1
 #: Clearance (metres) beside the disc that the laser guard keeps when passing a door.
 _DOOR_CLEARANCE_M = 0.01
+#: A frontier look point lies this far (metres) short of the beam end it explores.
+_FRONTIER_BACK_M = 1.0
+#: A survey visits at most this many frontier points.
+_MAX_FRONTIER_VISITS = 6
+#: Unless the door's wall was seen, goToDoor first heads this far (metres) from it.
+_APPROACH_M = 2.0
 #: goToDoor refines its goal at most this many times.
-_MAX_REFINES = 4
+_MAX_REFINES = 6
 
 
 class _Failed(Exception):
@@ -121,18 +127,9 @@ class Controller:
             if sees_other():
                 return self._finish(m, Outcome.SUCCEEDED, None, "door in view")
             # A place already searched from its look points is not searched again.
-            found = False if place.surveyed else full_turn(m, sees_new)
-            if not found and not place.surveyed:
-                for point in self._look_points(m):
-                    if _dist(m.pose, point) > 2 * robot.config.goal_tolerance_m:
-                        try:
-                            found = self._navigate(m, point, sees_new) == "stopped"
-                        except _Failed:
-                            found = False  # look from where the robot got to
-                        if not found:
-                            found = full_turn(m, sees_new)
-                    if found:
-                        break
+            found = False
+            if not place.surveyed:
+                found = self._look_around(m, sees_new) or self._survey(m, sees_new)
             if found:
                 brake(m)
                 return self._finish(m, Outcome.SUCCEEDED, None, "new door in view")
@@ -175,17 +172,15 @@ class Controller:
         m = self._start(robot.config.explore_max_ticks)
 
         def body() -> BehaviorResult:
-            full_turn(m)
-            ext = self.place.extent((m.pose.x, m.pose.y))
-            if ext is not None and max(ext[2] - ext[0], ext[3] - ext[1]) > (
-                robot.config.large_room_m
-            ):
-                for point in self._look_points(m):
-                    if _dist(m.pose, point) > 0.5:
-                        # On failure, look around from where the robot got to.
-                        with contextlib.suppress(_Failed):
-                            self._navigate(m, point)
-                        full_turn(m)
+            self._look_around(m)
+            xy = (m.pose.x, m.pose.y)
+            ext = self.place.extent(xy)
+            reach = robot.config.laser_range_m - _FRONTIER_BACK_M
+            if (
+                ext is not None
+                and max(ext[2] - ext[0], ext[3] - ext[1]) > robot.config.large_room_m
+            ) or self.place.frontier(xy, self.place.looked_from, reach) is not None:
+                self._survey(m, min_step=0.5)
             brake(m)
             self.place.surveyed = True  # the same look points findDoor() would use
             result = self._finish(m, Outcome.SUCCEEDED, None, "")
@@ -204,26 +199,38 @@ class Controller:
         place = self.place
         depth = robot.config.door_front_m
 
-        def front() -> tuple[Point, Point] | None:
+        approach = [True]  # head for the door first while its wall is unseen
+
+        def front() -> tuple[Point, Point, bool] | None:
+            """The goal, the door's centre, and whether the goal is the front."""
             frame = place.door_frame(door_id, (m.pose.x, m.pose.y))
             if frame is None:
                 return None
             (cx, cy), (nx, ny) = frame
-            return (cx + nx * depth, cy + ny * depth), (cx, cy)
+            far = _dist(m.pose, (cx, cy)) > _APPROACH_M + depth
+            if place.wall_seen(door_id) or not (approach[0] and far):
+                return (cx + nx * depth, cy + ny * depth), (cx, cy), True
+            # Until the laser has seen the door's wall, approach the door to see it.
+            near = (cx + nx * _APPROACH_M, cy + ny * _APPROACH_M)
+            return place.nearest_free(near) or near, (cx, cy), False
 
         def body() -> BehaviorResult:
             goal = front()
             if goal is None:
                 raise _Failed("not_visible", f"door {door_id!r} is neither in view nor known here")
             for _ in range(_MAX_REFINES):
-                aim = goal[0]
+                aim, _, final = goal
 
-                def moved(aim: Point = aim) -> bool:
+                def moved(aim: Point = aim, final: bool = final) -> bool:
                     new = front()
-                    return new is not None and math.dist(new[0], aim) > _FRONT_MOVED_M
+                    if new is None:
+                        return False
+                    return new[2] != final or (final and math.dist(new[0], aim) > _FRONT_MOVED_M)
 
                 if self._navigate(m, aim, moved) != "stopped":
-                    break
+                    if final:
+                        break
+                    approach[0] = False  # there, and the wall still unseen: guess
                 goal = front() or goal
             centre = goal[1]
             p = m.pose
@@ -354,6 +361,49 @@ class Controller:
             full_turn(m)
             m.recoveries.append("replan")
         raise _Failed("blocked", f"blocked on the way to {_fmt(goal)}")
+
+    def _look_around(self, m: Motion, stop: Callable[[], bool] | None = None) -> bool:
+        """Turn once around here; True when ``stop()`` fired."""
+        self.place.looked_from.append((m.pose.x, m.pose.y))
+        return full_turn(m, stop)
+
+    def _survey(
+        self, m: Motion, stop: Callable[[], bool] | None = None, min_step: float | None = None
+    ) -> bool:
+        """Visit the place's look points, then its frontier (where beams ended in free
+        space nobody turned near), turning once around at each; True when ``stop()``
+        fired."""
+        c = self.robot.config
+        min_step = 2 * c.goal_tolerance_m if min_step is None else min_step
+        place = self.place
+        for point in self._look_points(m):
+            if _dist(m.pose, point) > min_step and self._visit(m, point, stop):
+                return True
+        reach = c.laser_range_m - _FRONTIER_BACK_M
+        for _ in range(_MAX_FRONTIER_VISITS):
+            end = place.frontier((m.pose.x, m.pose.y), place.looked_from, reach)
+            if end is None:
+                return False
+            # A look point short of the frontier, on the way from the robot.
+            p = m.pose
+            d = max(math.hypot(end[0] - p.x, end[1] - p.y), 1e-9)
+            back = min(_FRONTIER_BACK_M, d)
+            point = (end[0] - (end[0] - p.x) * back / d, end[1] - (end[1] - p.y) * back / d)
+            point = place.nearest_free(point) or point
+            if self._visit(m, point, stop):
+                return True
+            if _dist(m.pose, point) > 2 * _FRONTIER_BACK_M:
+                place.looked_from.append(end)  # out of reach: give that end up
+        return False
+
+    def _visit(self, m: Motion, point: Point, stop: Callable[[], bool] | None) -> bool:
+        """Drive to ``point`` (or as near as the way allows) and turn once around."""
+        try:
+            if self._navigate(m, point, stop) == "stopped":
+                return True
+        except _Failed:
+            pass  # look around from where the robot got to
+        return self._look_around(m, stop)
 
     def _look_points(self, m: Motion) -> list[Point]:
         """Where to turn around in this place: the centre of its sensed extent, or in
