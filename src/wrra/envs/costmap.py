@@ -31,6 +31,9 @@ Point = tuple[float, float]
 
 #: Costmap resolution in metres.
 CELL_M = 0.1
+#: A hit lies anywhere in its cell: grid distances between cell centres are short by
+#: up to half the cell's diagonal.
+_CELL_DOUBT_M = CELL_M * math.sqrt(0.5)
 #: Margin in metres of free space kept around the robot and the goal in a plan's window.
 _WINDOW_PAD_M = 2.0
 #: Wall hits within this ring (metres) around a door's centre fit the wall's direction.
@@ -237,8 +240,7 @@ class LocalMap:
     def free_grid(self, window: tuple[int, int, int, int]) -> np.ndarray:
         """Cells ``(ny, nx)`` of ``window = (i0, j0, i1, j1)`` clear of the inflated
         obstacles (cell ``(j, i)`` is centred at ``((i0 + i + 0.5) * CELL_M, ...)``)."""
-        # Hit cells hold a point somewhere inside: count half a cell of doubt.
-        return self.distance_grid(window) >= self.inflation_m + 0.5 * CELL_M
+        return self.distance_grid(window) >= self.inflation_m + _CELL_DOUBT_M
 
     def distance_grid(self, window: tuple[int, int, int, int]) -> np.ndarray:
         """Metres from each cell of ``window`` to the nearest obstacle cell."""
@@ -326,7 +328,7 @@ class LocalMap:
             return (goal,)
         window = self._window([start, goal])
         dist = self.distance_grid(window)
-        free = dist >= self.inflation_m + 0.5 * CELL_M
+        free = dist >= self.inflation_m + _CELL_DOUBT_M
         i0, j0 = window[0], window[1]
         ny, nx = free.shape
 

@@ -1,0 +1,84 @@
+"""The local costmap the behaviors plan on: obstacles from laser hits, inflation by the
+robot's radius, blocked spots, door frames from wall hits, and the frontier."""
+
+from __future__ import annotations
+
+import doctest
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from wrra.envs import costmap, world
+from wrra.envs.costmap import LocalMap
+
+
+def wall(x0, y0, x1, y1, step=0.05):
+    """Hit points along a segment."""
+    n = max(2, round(math.hypot(x1 - x0, y1 - y0) / step) + 1)
+    return np.stack([np.linspace(x0, x1, n), np.linspace(y0, y1, n)], axis=1)
+
+
+@pytest.mark.parametrize("module", [costmap, world])
+def test_module_examples_run(module):
+    failures, tried = doctest.testmod(module)
+    assert tried > 0 and failures == 0
+
+
+def test_a_plan_goes_around_a_wall_and_keeps_the_inflation():
+    m = LocalMap(0.3)
+    m.add_hits(wall(2.0, -1.0, 2.0, 1.0))
+    route = m.plan((0.0, 0.0), (4.0, 0.0))
+    assert route is not None and len(route) >= 2 and route[-1] == (4.0, 0.0)
+    points = np.concatenate([[(0.0, 0.0)], route])
+    # Every leg keeps the inflation from every hit, give or take the grid's 2 cm.
+    hits = m.points
+    for p, q in itertools.pairwise(points):
+        for t in np.linspace(0.0, 1.0, 50):
+            x, y = p + t * (q - p)
+            assert np.hypot(hits[:, 0] - x, hits[:, 1] - y).min() > 0.3 - 0.02
+    # The way round passes an end of the wall.
+    assert max(abs(y) for _, y in route) > 1.0 + 0.3
+
+
+def test_no_route_into_an_enclosure():
+    m = LocalMap(0.3)
+    for seg in ((3, -1, 5, -1), (5, -1, 5, 1), (5, 1, 3, 1), (3, 1, 3, -1)):
+        m.add_hits(wall(*seg))
+    assert m.plan((0.0, 0.0), (4.0, 0.0)) is None
+
+
+def test_a_blocked_spot_forbids_coming_closer_even_from_within_the_inflation():
+    m = LocalMap(0.3)
+    m.add_hits(wall(-3.0, 3.0, 3.0, 3.0))  # some far wall, so the map is not empty
+    m.mark_blocked((0.35, 0.0))
+    assert not m.clear((0.0, 0.0), (2.0, 0.0))  # straight on: closer to the spot
+    assert m.clear((0.0, 0.0), (-1.0, 0.0))  # away from it
+    route = m.plan((0.0, 0.0), (2.0, 0.0))
+    assert route is not None and route[0] != (2.0, 0.0)
+
+
+def test_a_door_frame_takes_its_normal_from_the_wall_hits():
+    m = LocalMap(0.3)
+    # A wall along y = 4 (its face at y = 3.95) with a 0.9 m gap around x = 2.
+    m.add_hits(np.concatenate([wall(0.0, 3.95, 1.55, 3.95), wall(2.45, 3.95, 4.0, 3.95)]))
+    m.add_door("d1", (1.0, 1.0, 0.0), math.atan2(3.0, 1.0), math.hypot(1.0, 3.0))
+    (cx, cy), (nx, ny) = m.door_frame("d1", (1.0, 1.0))
+    assert (cx, cy) == pytest.approx((2.0, 4.0))
+    assert (nx, ny) == pytest.approx((0.0, -1.0), abs=1e-6)  # into the robot's side
+    assert m.wall_seen("d1")
+    bare = LocalMap(0.3)
+    bare.add_door("d1", (1.0, 1.0, 0.0), math.atan2(3.0, 1.0), math.hypot(1.0, 3.0))
+    _, guess = bare.door_frame("d1", (1.0, 1.0))
+    assert not bare.wall_seen("d1")
+    assert guess == pytest.approx((-1.0 / math.sqrt(10), -3.0 / math.sqrt(10)))
+
+
+def test_the_frontier_is_where_beams_ended_in_free_space():
+    m = LocalMap(0.3)
+    angles = np.array([0.0, math.pi / 2])
+    # East: nothing within range; north: a wall at 2 m.
+    m.add_scan((0.0, 0.0, 0.0), angles, np.array([5.0, 2.0]), 5.0)
+    assert m.frontier((0.0, 0.0), [(0.0, 0.0)], 4.0) == pytest.approx((5.0, 0.0))
+    assert m.frontier((0.0, 0.0), [(0.0, 0.0), (3.0, 0.0)], 4.0) is None
