@@ -136,10 +136,9 @@ class LocalMap:
         hit = ranges < max_range - 1e-6
         if not hit.all():
             a = pose[2] + angles[~hit]
-            ends = np.stack([pose[0] + max_range * np.cos(a), pose[1] + max_range * np.sin(a)], 1)
-            keys = _cell_keys(np.floor(ends / CELL_M).astype(np.int64))
-            _, first = np.unique(keys, return_index=True)
-            self._open.append(ends[first])
+            self._open.append(
+                np.stack([pose[0] + max_range * np.cos(a), pose[1] + max_range * np.sin(a)], 1)
+            )
         if not hit.any():
             return
         a = pose[2] + angles[hit]
