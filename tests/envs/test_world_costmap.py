@@ -82,3 +82,11 @@ def test_the_frontier_is_where_beams_ended_in_free_space():
     m.add_scan((0.0, 0.0, 0.0), angles, np.array([5.0, 2.0]), 5.0)
     assert m.frontier((0.0, 0.0), [(0.0, 0.0)], 4.0) == pytest.approx((5.0, 0.0))
     assert m.frontier((0.0, 0.0), [(0.0, 0.0), (3.0, 0.0)], 4.0) is None
+
+
+def test_a_noisy_reading_near_the_range_is_no_obstacle():
+    m = LocalMap(0.3)
+    angles = np.array([0.0, math.pi / 2])
+    m.add_scan((0.0, 0.0, 0.0), angles, np.array([4.97, 2.0]), 5.0, noise=0.02)
+    assert len(m.points) == 1 and m.points[0] == pytest.approx((0.0, 2.0))
+    assert m.frontier((0.0, 0.0), [], 4.0) == pytest.approx((5.0, 0.0))

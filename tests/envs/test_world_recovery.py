@@ -130,3 +130,15 @@ def test_exploring_the_long_hallway_sees_both_ends():
     result = Controller(world).explore()
     assert result.succeeded
     assert {o.object_id for o in result.objects_seen} == {"plant1", "plant2", "rack1"}
+
+
+def test_the_oracle_solves_generated_houses_with_noisy_cameras_and_laser():
+    noisy = {
+        "range_noise_m": 0.1,
+        "bearing_noise_rad": 0.03,
+        "laser_noise_m": 0.02,
+        "detection_probability": 0.8,
+    }
+    env = HouseEnv(family="eval", houses=50, world_config=noisy)
+    records = run_episodes(env, OracleAgent(), 3, reset_seeds=[0, 1, 2])
+    assert all(r.success for r in records)

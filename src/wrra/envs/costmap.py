@@ -43,7 +43,7 @@ _WALL_INLIER_M = 0.08
 #: A hit this far (metres) behind a door's wall line lies in the next place.
 _BEHIND_DOOR_M = 0.15
 #: The refitted wall line keeps the hits this close (metres).
-_WALL_REFIT_M = 0.02
+_WALL_REFIT_M = 0.04
 #: Fewer inlier hits than this and the door's normal is taken as pointing at the robot.
 _MIN_WALL_HITS = 5
 
@@ -129,11 +129,13 @@ class LocalMap:
         angles: np.ndarray,
         ranges: np.ndarray,
         max_range: float,
+        noise: float = 0.0,
     ) -> None:
         """Add a laser scan taken at ``pose = (x, y, heading)``: its hits are
         obstacles, the ends of its beams that hit nothing are frontier (space the
-        robot has not seen the end of)."""
-        hit = ranges < max_range - 1e-6
+        robot has not seen the end of). A beam within three standard deviations
+        ``noise`` of the range counts as one that hit nothing."""
+        hit = ranges < max_range - max(1e-6, 3.0 * noise)
         if not hit.all():
             a = pose[2] + angles[~hit]
             self._open.append(

@@ -60,6 +60,8 @@ _BLOCK_AHEAD_M = 0.1
 _FRONT_MOVED_M = 0.1
 #: Clearance (metres) beside the disc that the laser guard keeps when passing a door.
 _DOOR_CLEARANCE_M = 0.01
+#: A drive may end this far (metres) from a goal that lies inside the inflation.
+_GOAL_SHIFT_M = 0.3
 #: A frontier look point lies this far (metres) short of the beam end it explores.
 _FRONTIER_BACK_M = 1.0
 #: A survey visits at most this many frontier points.
@@ -344,6 +346,12 @@ class Controller:
         c = self.robot.config
         for attempt in range(c.recovery_attempts + 1):
             route = m.place.plan((m.pose.x, m.pose.y), goal)
+            if route is None:
+                # A goal estimated from noisy readings may fall just inside the
+                # inflation: the free point nearest to it will do.
+                near = m.place.nearest_free(goal)
+                if near is not None and math.dist(near, goal) <= _GOAL_SHIFT_M:
+                    route = m.place.plan((m.pose.x, m.pose.y), near)
             if route is None:
                 raise _Failed("no_route", f"no free path to {_fmt(goal)} on the costmap")
             m.routes.append(route)

@@ -192,6 +192,7 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
         self.world = None
         self.controller = None
         self.last_result: BehaviorResult | None = None
+        self._driven = 0.0
         self.perception = None
         self._situation = Situation()
         self._n_behaviors = 0
@@ -274,7 +275,9 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
             "invalid_behavior": invalid,
             "ticks": 0 if result is None else result.ticks,
             "seconds": 0.0 if result is None else result.seconds,
-            "path_length": 0.0 if result is None else result.path_length,
+            # Metres truly driven (SPL's p); the result's own figure is the robot's
+            # estimate from its pose source.
+            "path_length": 0.0 if result is None else self._driven,
             "behaviors": self._n_behaviors,
             "total_ticks": self.world.total_ticks,
             "total_path_length": self.world.path_length,
@@ -327,7 +330,9 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
         if invalid:
             terms["invalid"] = -self.rewards.invalid_penalty
         else:
+            driven = self.world.path_length
             result = self._run(behavior)
+            self._driven = self.world.path_length - driven
             self._situation = self.perception.update(behavior, result)
         self.last_result = result
         terminated = self.perception.is_terminal

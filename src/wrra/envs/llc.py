@@ -116,7 +116,7 @@ class Motion:
             self._scans = robot.laser_scans
             laser = robot.laser
             c = self.config
-            self.place.add_scan(here, robot.laser_angles, laser, c.laser_range_m)
+            self.place.add_scan(here, robot.laser_angles, laser, c.laser_range_m, c.laser_noise_m)
             r = laser[self._forward]
             ahead = np.where(np.abs(r * self._fwd_sin) < self.corridor, r * self._fwd_cos, np.inf)
             free = float(ahead.min(initial=c.laser_range_m + c.robot_radius_m))

@@ -94,6 +94,7 @@ class BehaviorResult:
     since it entered that room (during this behavior or before), sorted. ``percept``
     is the sensor reading when the behavior ended. ``failure`` names why a behavior
     did not succeed (``"blocked"``, ``"timeout"``, ...), ``None`` when it did.
+    ``path_length`` is the distance driven as the robot's pose estimate measures it.
     """
 
     outcome: Outcome
