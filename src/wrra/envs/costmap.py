@@ -42,6 +42,10 @@ _WALL_RING_M = (0.4, 1.6)
 _WALL_INLIER_M = 0.08
 #: A hit this far (metres) behind a door's wall line lies in the next place.
 _BEHIND_DOOR_M = 0.15
+#: A door's wall is refitted once the map gained this many obstacle cells ...
+_REFIT_HITS = 20
+#: ... or the door's estimated centre moved this far (metres).
+_REFIT_MOVE_M = 0.02
 #: The refitted wall line keeps the hits this close (metres).
 _WALL_REFIT_M = 0.04
 #: Fewer inlier hits than this and the door's normal is taken as pointing at the robot.
@@ -101,8 +105,8 @@ class LocalMap:
         self._grid_key: tuple[int, int, int, int, int] | None = None
         self._grid: np.ndarray = np.zeros((0, 0))
         self._version = 0
-        self._walls: dict[tuple[str, float, float], np.ndarray | None] = {}
-        self._walls_version = 0
+        # door id -> (obstacle cells, centre x, centre y, wall normal) at the last fit
+        self._walls: dict[str, tuple[int, float, float, tuple[float, float] | None]] = {}
 
     # -- what was sensed ---------------------------------------------------------
 
@@ -113,13 +117,13 @@ class LocalMap:
         points = np.asarray(points, dtype=float)
         keys = _cell_keys(np.floor(points / CELL_M).astype(np.int64))
         # One point per obstacle cell keeps the clearance checks short.
-        unique, first = np.unique(keys, return_index=True)
         cells = self._cells
-        keep = [
-            k for key, k in zip(unique.tolist(), first.tolist(), strict=True) if key not in cells
-        ]
+        keep = []
+        for k, key in enumerate(keys.tolist()):
+            if key not in cells:
+                cells.add(key)
+                keep.append(k)
         if keep:
-            cells.update(keys[keep].tolist())
             self._hits.append(points[keep])
             self._version += 1
 
@@ -182,20 +186,16 @@ class LocalMap:
         est = self.doors.get(door_id)
         if est is None:
             return None
-        cx, cy = est.center
-        toward = np.array([robot_xy[0] - cx, robot_xy[1] - cy])
-        normal = toward / max(float(np.hypot(*toward)), 1e-9)
-        # The wall fit depends on the hits and the door's centre only.
-        if self._walls_version != self._version:
-            self._walls, self._walls_version = {}, self._version
-        key = (door_id, round(cx, 3), round(cy, 3))
-        if key not in self._walls:
-            self._walls[key] = self._wall_normal(cx, cy)
-        wall = self._walls[key]
+        cx, cy = est.x, est.y
+        tx, ty = robot_xy[0] - cx, robot_xy[1] - cy
+        wall = self._wall(door_id, cx, cy)
         if wall is not None:
-            n = wall if wall @ toward >= 0 else -wall
-            return (cx, cy), (float(n[0]), float(n[1]))
-        return (cx, cy), (float(normal[0]), float(normal[1]))
+            nx, ny = wall
+            if nx * tx + ny * ty < 0:
+                nx, ny = -nx, -ny
+            return (cx, cy), (nx, ny)
+        d = max(math.hypot(tx, ty), 1e-9)
+        return (cx, cy), (tx / d, ty / d)
 
     def wall_seen(self, door_id: str) -> bool:
         """True when the door's normal comes from the laser hits of its wall (else
@@ -203,10 +203,22 @@ class LocalMap:
         est = self.doors.get(door_id)
         if est is None:
             return False
-        self.door_frame(door_id, est.center)
-        return self._walls.get((door_id, round(est.x, 3), round(est.y, 3))) is not None
+        return self._wall(door_id, est.x, est.y) is not None
 
-    def _wall_normal(self, cx: float, cy: float) -> np.ndarray | None:
+    def _wall(self, door_id: str, cx: float, cy: float) -> tuple[float, float] | None:
+        """The wall normal at the door, refitted when the door's centre moved or the
+        map gained hits since the last fit."""
+        fit = self._walls.get(door_id)
+        n = len(self._cells)
+        if (
+            fit is None
+            or n >= fit[0] + _REFIT_HITS
+            or abs(cx - fit[1]) + abs(cy - fit[2]) > _REFIT_MOVE_M
+        ):
+            fit = self._walls[door_id] = (n, cx, cy, self._wall_normal(cx, cy))
+        return fit[3]
+
+    def _wall_normal(self, cx: float, cy: float) -> tuple[float, float] | None:
         """A unit normal of the wall line through the hits around ``(cx, cy)``."""
         pts = self.points
         if len(pts) < _MIN_WALL_HITS:
@@ -216,14 +228,17 @@ class LocalMap:
         ring = rel[(dist >= _WALL_RING_M[0]) & (dist <= _WALL_RING_M[1])]
         if len(ring) < _MIN_WALL_HITS:
             return None
-        dirs = ring / np.hypot(ring[:, 0], ring[:, 1])[:, None]
+        # Candidate lines through the door's centre and (at most 40 of) the hits.
+        cand = ring[:: max(1, len(ring) // 40)]
+        dirs = cand / np.hypot(cand[:, 0], cand[:, 1])[:, None]
         # Perpendicular distance of every hit to the line along every candidate.
         off = np.abs(ring[:, 0][None, :] * dirs[:, 1:2] - ring[:, 1][None, :] * dirs[:, 0:1])
         inliers = off < _WALL_INLIER_M
         chosen = ring[inliers[int(np.argmax(inliers.sum(axis=1)))]]
         if len(chosen) < _MIN_WALL_HITS:
             return None
-        return _fit_normal(chosen)
+        n = _fit_normal(chosen)
+        return (float(n[0]), float(n[1]))
 
     # -- planning ------------------------------------------------------------------
 
@@ -420,13 +435,15 @@ def _cell_keys(cells: np.ndarray) -> np.ndarray:
 
 
 def _fit_normal(points: np.ndarray) -> np.ndarray:
-    """The unit normal of the line through ``points`` (total least squares), refitted
-    on the points that lie close to it (a jamb's rounded end is left out)."""
+    """The unit normal of the line through ``points`` (total least squares: the
+    principal axis of their covariance, in closed form), refitted on the points that
+    lie close to it (a jamb's rounded end is left out)."""
     for _ in range(3):
-        mean = points.mean(axis=0)
-        _, _, vt = np.linalg.svd(points - mean, full_matrices=False)
-        n = np.array([-vt[0][1], vt[0][0]])
-        near = np.abs((points - mean) @ n) < _WALL_REFIT_M
+        d = points - points.mean(axis=0)
+        sxx, syy, sxy = float(d[:, 0] @ d[:, 0]), float(d[:, 1] @ d[:, 1]), float(d[:, 0] @ d[:, 1])
+        angle = 0.5 * math.atan2(2.0 * sxy, sxx - syy)
+        n = np.array([-math.sin(angle), math.cos(angle)])
+        near = np.abs(d @ n) < _WALL_REFIT_M
         if near.all() or near.sum() < _MIN_WALL_HITS:
             break
         points = points[near]
