@@ -7,17 +7,22 @@ of laser hits and door estimates), started afresh when it passes a door. Behavio
 
 * ``find_door(ignore)``: turn counter-clockwise up to a full turn, succeeding as soon
   as the door camera sees a door not yet known here and not in ``ignore``; else visit
-  the place's look points and turn there; else face the next known door not in
-  ``ignore`` and fail (``no_door``).
+  the place's look points and its frontier and turn there; else face the next known
+  door not in ``ignore`` and fail (``no_door``).
 * ``explore()``: turn a full turn; in a place whose sensed extent is longer than
-  ``large_room_m`` visit its look points and turn again; succeed if any object was
-  seen (else ``nothing_seen``).
-* ``go_to_door(d)``: drive to the front of ``d`` (known from the door camera in this
-  place) and face it.
+  ``large_room_m``, or that goes on beyond what the laser reached, visit its look
+  points and its frontier and turn again; succeed if any object was seen (else
+  ``nothing_seen``).
+* ``go_to_door(d)``: drive to the front of ``d`` and face it. The door's centre comes
+  from the door camera, its normal from the laser hits of its wall; a door whose wall
+  the laser has not seen yet is approached first.
 * ``pass_door(d)``: from the front of ``d`` drive through its centre to
   ``pass_depth_m`` beyond it, facing into the next place.
 
-Drives are planned on the local costmap and recover as ROS move_base does when
+Look points are the centre of the place's sensed extent (or, in a long place, the
+quarter points of its long axis); the frontier is where laser beams ended in free
+space that no full turn came near, visited nearest first. Drives are planned on the
+local costmap and recover as ROS move_base does when
 progress stops: back off, rotate in place (the laser marks what it sees), mark the
 spot that blocked, replan and retry, at most ``recovery_attempts`` times; only then
 does the behavior fail as ``blocked``. The marked spot stays in the place's map, so
@@ -257,7 +262,8 @@ class Controller:
             if robot.at_door() != door_id:
                 raise _Failed("not_at_door", f"not at the front of door {door_id!r}")
             frame = place.door_frame(door_id, (m.pose.x, m.pose.y))
-            assert frame is not None
+            if frame is None:  # pragma: no cover - the door is known here
+                raise _Failed("not_visible", f"door {door_id!r} was not seen in this place")
             (cx, cy), (nx, ny) = frame
             target = (cx - nx * c.pass_depth_m, cy - ny * c.pass_depth_m)
             heading = math.atan2(-ny, -nx)
