@@ -27,9 +27,12 @@ def main() -> None:
         repeats=args.repeats,
         vector_steps=args.vector_steps,
     )
-    print(f"{'case':<60} {'us/call':>10} {'ratio':>8}")
+    print(f"{'case':<60} {'us/call':>10} {'ratio':>8}  (vector rows: env steps/s)")
     for row in rows:
-        cost = f"{row['us_per_call']:>10.1f}" if "us_per_call" in row else f"{'':>10}"
+        if "us_per_call" in row:
+            cost = f"{row['us_per_call']:>10.1f}"
+        else:
+            cost = f"{row['steps_per_s']:>6.1f}/s "
         print(f"{row['case']:<60} {cost} {row['ratio']:>8.2f}")
     beh = next(r for r in rows if "behaviors_per_s" in r)
     print(
