@@ -18,6 +18,7 @@ import numpy as np
 from wrra.envs.house_env import HouseEnv
 from wrra.envs.layout import Start
 from wrra.envs.oracle import oracle_route
+from wrra.errors import LayoutError
 from wrra.navigation.vocabulary import EXPLORATION, FIND_DOOR
 from wrra.relational.logic import Atom, Situation
 from wrra.relational.records import EpisodeRecord
@@ -74,25 +75,52 @@ class OracleAgent:
     a new room before the door atoms let it pass, and must see the target room's
     objects to end the episode), so its behaviors and path are the best any agent of
     this env can do, up to the behaviors' own motions. The route's length is the ℓ of
-    SPL.
+    SPL. When the same behavior toward a door fails twice in an episode, it takes the
+    next-best route, without that door.
     """
+
+    def __init__(self) -> None:
+        self._last: Atom | None = None
+        self._last_door: str | None = None
+        self._failures: dict[tuple[str | None, Atom], int] = {}
+        self._avoid: set[str] = set()
 
     def __call__(self, env: Any, situation: Situation, valid: tuple[Atom, ...]) -> Atom:
         base = env.unwrapped
-        if situation.holds("inUnknownRoom") and not base.perception.is_explored():
-            return EXPLORATION
+        result = base.last_result
         here = base.world.current_room()
+        if result is None and self._last is not None and base.world.total_ticks == 0:
+            self._last, self._last_door = None, None  # a new episode
+            self._failures, self._avoid = {}, set()
+        if result is not None and result.failure is not None and self._last is not None:
+            key = (here, self._last)
+            self._failures[key] = self._failures.get(key, 0) + 1
+            if self._failures[key] >= 2 and self._last_door is not None:
+                self._avoid.add(self._last_door)
+        if situation.holds("inUnknownRoom") and not base.perception.is_explored():
+            self._last, self._last_door = EXPLORATION, None
+            return EXPLORATION
         pose = base.world.pose
         layout = replace(base.layout, start=Start(here, (pose.x, pose.y, pose.theta)))
-        route = oracle_route(layout)
+        try:
+            route = oracle_route(layout, avoid=frozenset(self._avoid))
+        except LayoutError:  # no route without the failed doors: try them again
+            self._avoid = set()
+            route = oracle_route(layout)
+        self._last, self._last_door = self._choose(base, route, valid)
+        return self._last
+
+    @staticmethod
+    def _choose(base: Any, route: Any, valid: tuple[Atom, ...]) -> tuple[Atom, str | None]:
+        """The behavior toward the route's first door, and that door."""
         if not route.doors:
-            return EXPLORATION  # in a room of the target type: recognise it
+            return EXPLORATION, None  # in a room of the target type: recognise it
         door = route.doors[0]
         for b in valid:
             if b.predicate == "goToNextPlace" and base.perception.door_to(b.args[0]) == door:
-                return b
+                return b, door
         go = Atom("goToDoor", (door,))
-        return go if go in valid else FIND_DOOR
+        return (go, door) if go in valid else (FIND_DOOR, None)
 
 
 class PolicyAgent:

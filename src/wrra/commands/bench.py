@@ -16,10 +16,11 @@ from wrra.bench.learning import run_learning_benchmark
 from wrra.bench.protocol import TransferProtocol
 from wrra.bench.runner import BACKENDS
 from wrra.bench.transfer import run_transfer_benchmark
-from wrra.commands._checks import check_output_dir, positive_int
+from wrra.commands._checks import check_output_dir, non_negative_int, positive_int
 from wrra.envs.bench import run_world_benchmark
 from wrra.envs.presets import load_layout
-from wrra.errors import CommandError, ConfigError, WrraError
+from wrra.envs.solvability import format_report, run_solvability
+from wrra.errors import CommandError, ConfigError, LayoutError, WrraError
 from wrra.kb.bench import format_table, run_kb_benchmark
 from wrra.markdown import markdown_table
 from wrra.relational.bench import sarsa_step_cost
@@ -143,6 +144,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     kb.add_argument("--json", action="store_true")
     world = sub.add_parser("world", help="world: tick and behavior cost against pymunk")
     world.add_argument("--json", action="store_true")
+    world.add_argument(
+        "--vector-steps", type=int, default=200, help="env steps for the AsyncVectorEnv rows"
+    )
+    sol = sub.add_parser("solvability", help="generated houses: solved, rejected, failed")
+    sol.add_argument("--family", required=True, help="a generator family (train, eval, ...)")
+    sol.add_argument("--houses", type=positive_int, default=100, help="houses (default 100)")
+    sol.add_argument("--start", type=non_negative_int, default=0, help="first house's seed")
+    sol.add_argument("--max-behaviors", type=positive_int, default=60)
     sarsa = sub.add_parser("sarsa", help="SARSA step cost against a plain reference")
     sarsa.add_argument("--steps", type=positive_int, default=20000)
 
@@ -203,8 +212,17 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(rows, indent=2) if args.json else format_table(rows))
         return 0
     if name == "world":
-        rows = run_world_benchmark()
+        rows = run_world_benchmark(vector_steps=args.vector_steps)
         print(json.dumps(rows, indent=2) if args.json else _table(rows))
+        return 0
+    if name == "solvability":
+        try:
+            report = run_solvability(
+                args.family, args.houses, start=args.start, max_behaviors=args.max_behaviors
+            )
+        except LayoutError as exc:
+            raise CommandError(str(exc)) from exc
+        print(format_report(report))
         return 0
     cost = sarsa_step_cost(args.steps)
     print(_table([{"measure": k, "value": v} for k, v in cost.items()]))

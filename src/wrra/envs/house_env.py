@@ -12,10 +12,16 @@ from typing import Any
 import gymnasium
 import numpy as np
 
+from wrra.envs.hlc import Controller
 from wrra.envs.layout import HouseLayout
+from wrra.envs.oracle import oracle_route
+from wrra.envs.robot import OdometerPose
+from wrra.envs.world import World
 from wrra.errors import ConfigError
+from wrra.kb import OmicsKB
 from wrra.navigation.spaces import BehaviorSpace, SituationSpace
 from wrra.navigation.vocabulary import parse_behavior
+from wrra.perception import SituationInference
 from wrra.perception.detections import BehaviorResult
 from wrra.relational.logic import Atom, Situation
 
@@ -153,6 +159,28 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
     only if the robot truly is in a room of the target type. Truncated after
     ``max_behaviors`` steps.
 
+    ## Behavior failures
+    ``info["outcome"]`` is ``"succeeded"``, ``"failed"`` or ``"timed_out"`` (``None``
+    after a reset or an inapplicable behavior); ``info["failure"]`` says why a behavior
+    did not succeed (see :data:`wrra.envs.hlc.FAILURES`):
+
+    | reason | meaning |
+    |---|---|
+    | ``timeout`` | the behavior's tick limit was reached |
+    | ``blocked`` | progress stopped and every recovery (back off, rotate, replan) failed |
+    | ``no_route`` | the local costmap holds no free path to the goal |
+    | ``not_visible`` | the door was not seen in this place |
+    | ``not_at_door`` | ``goToNextPlace`` needs the robot at the front of the door, facing it |
+    | ``missed`` | the drive ended, but not at the front of the door |
+    | ``not_through`` | the robot did not get beyond the door |
+    | ``no_door`` | ``findDoor`` saw no door that is new or not ignored |
+    | ``nothing_seen`` | ``exploration`` saw no object |
+
+    The behaviors plan on what the robot sensed in the current place (laser hits and
+    door detections), steering by the pose source handed to their
+    :class:`~wrra.envs.hlc.Controller` (``env.controller``); ``env.last_result`` is
+    the last behavior's :class:`~wrra.perception.detections.BehaviorResult`.
+
     ## Arguments
     - ``layout``: a preset name, a JSON path or a :class:`HouseLayout` (fixed house).
     - ``family``: ``"train"`` or ``"eval"`` (a generated house per reset); exactly one
@@ -216,6 +244,9 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
         self.action_space = BehaviorSpace(max_doors=n_doors, max_places=2 * n_doors)
         self.layout: HouseLayout | None = None
         self.world = None
+        self.controller = None
+        self.last_result: BehaviorResult | None = None
+        self._driven = 0.0
         self.perception = None
         self._situation = Situation()
         self._n_behaviors = 0
@@ -294,10 +325,13 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
             "layout": self.layout.name,
             "success": bool(p.is_terminal and true_class == self.layout.target),
             "outcome": None if result is None else result.outcome.value,
+            "failure": None if result is None else result.failure,
             "invalid_behavior": invalid,
             "ticks": 0 if result is None else result.ticks,
             "seconds": 0.0 if result is None else result.seconds,
-            "path_length": 0.0 if result is None else result.path_length,
+            # Metres truly driven (SPL's p); the result's own figure is the robot's
+            # estimate from its pose source.
+            "path_length": 0.0 if result is None else self._driven,
             "behaviors": self._n_behaviors,
             "total_ticks": self.world.total_ticks,
             "total_path_length": self.world.path_length,
@@ -309,16 +343,14 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
         options = _reset_options(options)
-        from wrra.envs.oracle import oracle_route
-        from wrra.envs.world import World
-        from wrra.kb import OmicsKB
-        from wrra.perception import SituationInference
-
         layout = self._choose_layout(options)
         layout = self._retarget(layout, options.get("target", self.target_override))
         self.layout = layout
         world_seed = int(self.np_random.integers(2**63 - 1))
         self.world = World(layout, self.world_config, rng=np.random.default_rng(world_seed))
+        # The behaviors steer by this pose source (the odometer here).
+        self.controller = Controller(self.world, OdometerPose(self.world))
+        self.last_result = None
         self.perception = SituationInference(OmicsKB.load(), target=layout.target)
         self._situation = self.perception.reset(self.world.sense())
         self._n_behaviors = 0
@@ -340,8 +372,11 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
         if invalid:
             terms["invalid"] = -self.rewards.invalid_penalty
         else:
+            driven = self.world.path_length
             result = self._run(behavior)
+            self._driven = self.world.path_length - driven
             self._situation = self.perception.update(behavior, result)
+        self.last_result = result
         terminated = self.perception.is_terminal
         if terminated:
             if self._true_room_class() == self.layout.target:
@@ -361,12 +396,12 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
         if name == "findDoor":
             # Look for a door that is not in view now, so that repeated findDoor()
             # cycles through the room's doors (known ones included).
-            return self.world.find_door(ignore=frozenset(self.perception.doors_seen))
+            return self.controller.find_door(ignore=frozenset(self.perception.doors_seen))
         if name == "goToDoor":
-            return self.world.go_to_door(behavior.args[0])
+            return self.controller.go_to_door(behavior.args[0])
         if name == "goToNextPlace":
-            return self.world.pass_door(self.perception.door_to(behavior.args[0]))
-        return self.world.explore()
+            return self.controller.pass_door(self.perception.door_to(behavior.args[0]))
+        return self.controller.explore()
 
     def render(self):
         if self.render_mode is None:

@@ -13,15 +13,15 @@ import io
 import math
 import os
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from wrra.errors import WrraError
 from wrra.files import atomic_write_bytes
 
-if TYPE_CHECKING:
-    from wrra.envs.world import World
+# A wrra.envs.world.World; not imported, since the world imports this module to draw.
+World = Any
 
 __all__ = [
     "MAX_IMAGE_SIDE",
