@@ -98,13 +98,17 @@ def test_door_graph_has_one_edge_per_door_with_metric_weights():
     assert graph.edges["c", "a"]["weight"] == pytest.approx(4.0)
 
 
-def test_the_oracle_agent_takes_the_next_best_route_after_two_failures():
+def test_the_oracle_agent_takes_the_next_best_route_after_two_failures(monkeypatch):
+    from dataclasses import replace
+
     from wrra.baselines.agents import OracleAgent, run_episodes
+    from wrra.envs.hlc import Controller
     from wrra.envs.house_env import HouseEnv
     from wrra.envs.layout import Door, HouseObject, Rect, Room, Start
+    from wrra.perception.detections import Outcome
 
-    # The direct door d1 has furniture on its front point (not a valid layout, so
-    # built without validation): goToDoor(d1) fails; the way round by the hall works.
+    # A valid house whose direct door d1 is made to fail: a valid layout is one the
+    # robot can search, so the failure is injected into the behavior instead.
     layout = HouseLayout(
         "detour",
         (
@@ -119,7 +123,6 @@ def test_the_oracle_agent_takes_the_next_best_route_after_two_failures():
         ),
         (
             HouseObject("sofa1", "Sofa", "living", (1.0, 0.5, 0.0), (1.4, 0.6)),
-            HouseObject("box1", "Sideboard", "living", (3.3, 2.0, 0.0), (0.5, 1.6)),
             HouseObject("stove1", "Stove", "kitchen", (7.5, 1.0, 0.0), (0.6, 0.6)),
             HouseObject("plant1", "PottedPlant", "hall", (4.0, 5.6, 0.0), (0.4, 0.4)),
         ),
@@ -128,6 +131,16 @@ def test_the_oracle_agent_takes_the_next_best_route_after_two_failures():
     )
     assert oracle_route(layout).doors == ("d1",)
     assert oracle_route(layout, avoid=frozenset({"d1"})).doors == ("d2", "d3")
+    real_go_to_door = Controller.go_to_door
+
+    def blocked_d1(self, door_id):
+        if door_id != "d1":
+            return real_go_to_door(self, door_id)
+        # A door the robot has not seen fails at once, without moving the robot.
+        result = real_go_to_door(self, "unseen")
+        return replace(result, outcome=Outcome.FAILED, failure="blocked")
+
+    monkeypatch.setattr(Controller, "go_to_door", blocked_d1)
     (record,) = run_episodes(HouseEnv(layout=layout), OracleAgent(), 1)
     actions = [str(a) for a in record.actions]
     assert actions.count("goToDoor(d1)") == 2
