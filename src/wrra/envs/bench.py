@@ -88,7 +88,7 @@ def _vector_rows(env_id: str, steps: int, seed: int) -> list[dict[str, Any]]:
     import gymnasium
 
     import wrra  # noqa: F401  (registers the ids)
-    from wrra.relational.wrappers import FlatFeatures
+    from wrra.navigation.flat_features import FlatFeatures
 
     def make() -> gymnasium.Env:
         return FlatFeatures(gymnasium.make(env_id))

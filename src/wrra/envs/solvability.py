@@ -105,7 +105,7 @@ def run_solvability(
     from wrra.baselines.agents import OracleAgent, PolicyAgent
     from wrra.envs.generator import FAMILIES, generate_layout
     from wrra.envs.house_env import HouseEnv
-    from wrra.relational.policy import PaperPolicy
+    from wrra.navigation.paper_policy import PaperPolicy
 
     if family not in FAMILIES:
         raise LayoutError(f"family: unknown family {family!r} (families: {', '.join(FAMILIES)})")
