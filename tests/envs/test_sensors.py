@@ -10,6 +10,7 @@ import pytest
 
 from wrra.envs.config import WorldConfig
 from wrra.envs.layout import Door, HouseLayout, HouseObject, Rect, Room, Start
+from wrra.envs.sensors import SensorSuite
 from wrra.envs.world import World
 from wrra.errors import ConfigError
 
@@ -96,16 +97,24 @@ def test_door_camera_reports_only_doors_of_the_current_room():
 def test_walls_hide_objects_and_door_gaps_show_them():
     behind_wall = box("hidden", "b", 6.0, 3.5)
     through_door = box("visible", "b", 6.0, 2.0)
-    see_through = WorldConfig(object_cameras_see_other_rooms=True)
-    assert seen(World(layout([behind_wall, through_door]), see_through)) == {"visible"}
+    assert seen(World(layout([behind_wall, through_door]))) == {"visible"}
 
 
-def test_by_default_object_cameras_report_only_the_current_rooms_objects():
-    here = box("here", "a", 3.0, 2.0, w=0.3, d=0.3)
+def test_object_cameras_report_objects_of_other_rooms_in_line_of_sight():
+    here = box("here", "a", 3.0, 3.0, w=0.3, d=0.3)
     through_door = box("there", "b", 6.0, 2.0)
-    assert seen(World(layout([here, through_door]))) == {"here"}
-    with pytest.raises(ConfigError, match="object_cameras_see_other_rooms"):
-        WorldConfig(object_cameras_see_other_rooms=1)
+    assert seen(World(layout([here, through_door]))) == {"here", "there"}
+    with pytest.raises(ConfigError, match="unknown field 'object_cameras_see_other_rooms'"):
+        WorldConfig.from_dict({"object_cameras_see_other_rooms": True})
+
+
+def test_door_detections_carry_the_markers_face_and_width():
+    world = World(layout(start=(2.0, 1.0, 0.3)))
+    (door,) = world.sense().doors
+    assert door.width == pytest.approx(0.9)
+    # The wall is x = 4 and the robot west of it: the marker faces -x (pi in the map).
+    assert door.facing == pytest.approx(math.pi - 0.3)
+    assert door.origin == world.pose
 
 
 def test_objects_hide_objects():
@@ -125,8 +134,7 @@ def test_object_cameras_field_of_view_and_range():
     assert seen(World(layout([left], start=(2.0, 2.0, 0.0)))) == set()
     near = box("near", "b", 6.9, 2.0)
     far = box("far", "b", 9.5, 2.0)
-    see_through = WorldConfig(object_cameras_see_other_rooms=True)
-    result = World(layout([near, far], start=(1.0, 2.0, 0.0), width=6.0), see_through).sense()
+    result = World(layout([near, far], start=(1.0, 2.0, 0.0), width=6.0)).sense()
     # near is 5.9 m away, far 8.5 m: beyond the 6 m range.
     assert {o.object_id for o in result.objects} == {"near"}
 
@@ -165,7 +173,7 @@ def test_false_detections_use_the_given_classes_and_fresh_ids():
         assert any(abs(d.bearing - off) <= half + 1e-9 for off in cfg.object_camera_offsets_rad)
 
 
-def test_noise_spreads_ranges_and_odometry_around_the_truth():
+def test_noise_spreads_ranges_around_the_truth():
     cfg = WorldConfig(range_noise_m=0.2, odometer_noise_m=0.1)
     world = World(layout([box("c1", "a", 3.0, 2.0)]), cfg, rng=np.random.default_rng(0))
     ranges, xs = [], []
@@ -175,6 +183,53 @@ def test_noise_spreads_ranges_and_odometry_around_the_truth():
         xs.append(p.pose.x)
     assert np.mean(ranges) == pytest.approx(1.0, abs=0.05)
     assert np.std(ranges) == pytest.approx(0.2, rel=0.2)
-    assert np.mean(xs) == pytest.approx(2.0, abs=0.03)
-    assert np.std(xs) == pytest.approx(0.1, rel=0.2)
-    assert world.pose.x == 2.0  # the true pose is untouched
+    # Standing still, the odometer does not drift and draws nothing.
+    assert set(xs) == {2.0}
+    assert world.pose.x == 2.0
+
+
+def _suite(cfg: WorldConfig, **kwargs) -> SensorSuite:
+    geometry = World(layout(), cfg).geometry
+    return SensorSuite(cfg, geometry, (), **kwargs)
+
+
+@pytest.mark.parametrize("metres", [1.0, 4.0])
+def test_odometry_drifts_as_a_random_walk_of_the_distance_driven(metres):
+    cfg = WorldConfig(odometer_noise_m=0.05)
+    errors = []
+    for trial in range(400):
+        suite = _suite(cfg)
+        rng = np.random.default_rng(trial)
+        suite.odometer(0.5, 2.0, 0.0, rng)
+        # Many small steps or one long one: the spread depends on the distance only.
+        steps = 50 if trial % 2 else 1
+        for k in range(1, steps + 1):
+            reading = suite.odometer(0.5 + metres * k / steps, 2.0, 0.0, rng)
+        errors.append((reading.x - (0.5 + metres), reading.y - 2.0))
+    err = np.array(errors)
+    assert np.abs(err.mean(axis=0)).max() < 0.02
+    assert err[:, 0].std() == pytest.approx(0.05 * math.sqrt(metres), rel=0.15)
+    assert err[:, 1].std() == pytest.approx(0.05 * math.sqrt(metres), rel=0.15)
+
+
+def test_turning_drifts_the_odometer_heading():
+    cfg = WorldConfig(odometer_turn_noise_rad=0.1)
+    errors = []
+    for trial in range(400):
+        suite = _suite(cfg)
+        rng = np.random.default_rng(trial)
+        suite.odometer(2.0, 2.0, 0.0, rng)
+        reading = suite.odometer(2.0, 2.0, 1.0, rng)
+        errors.append(reading.theta - 1.0)
+        assert (reading.x, reading.y) == (2.0, 2.0)  # a turn in place does not move it
+    assert np.std(errors) == pytest.approx(0.1, rel=0.15)
+
+
+def test_detections_are_stamped_with_the_odometer_reading():
+    cfg = WorldConfig(odometer_noise_m=0.2)
+    world = World(layout([box("c1", "a", 3.5, 2.0)], start=(1.0, 2.0, 0.0)), cfg)
+    for _ in range(60):
+        world.tick(0.3, 0.0)
+    percept = world.sense()
+    assert percept.objects[0].origin == percept.pose
+    assert percept.pose != world.pose  # it drifted

@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 from perception_stubs import TABLE, TableKB, obj, percept, result
 
 from wrra.perception import SituationInference
+from wrra.perception.situation_inference import BELIEF_THRESHOLD
 from wrra.relational.logic import Atom
 
 ROOMS = TableKB.rooms
@@ -39,6 +40,11 @@ def expected_room(classes: list[str]) -> str | None:
         return None
     scores = {r: math.prod(TABLE[c][r] for c in classes) for r in ROOMS}
     return max(sorted(ROOMS), key=lambda r: scores[r])
+
+
+def expected_confidence(classes: list[str], room: str) -> float:
+    scores = {r: math.prod(TABLE[c][r] for c in classes) for r in ROOMS}
+    return scores[room] / sum(scores.values())
 
 
 @settings(max_examples=60)
@@ -78,9 +84,20 @@ def test_random_walk_matches_ground_truth(house, data) -> None:
         believed = expected_room(classes)
         assert inference.believed_room == believed
         atoms = situation.atoms
+        # inRoom only at the belief threshold, and never terminal at reset.
+        confident = believed is not None and (
+            expected_confidence(classes, believed) >= BELIEF_THRESHOLD - 1e-12
+        )
+        if believed == target and step == 0:
+            confident = False
+        assert not (Atom("uncertainRoom") in atoms and any(a.predicate == "inRoom" for a in atoms))
         if believed is None:
             assert Atom("inUnknownRoom") in atoms
             with_doors = room in explored
+        elif not confident:
+            assert Atom("uncertainRoom") in atoms
+            assert not any(a.predicate in ("inRoom", "inTargetRoom") for a in atoms)
+            with_doors = True
         else:
             assert Atom("inRoom", (believed.lower(),)) in atoms
             if believed == target:
@@ -98,7 +115,9 @@ def test_random_walk_matches_ground_truth(house, data) -> None:
             all_visited = room in explored and known_doors[room] and known_doors[room] <= crossed
             expected.add(Atom("allDoorsVisited" if all_visited else "notAllDoorsVisited"))
         room_atoms = {
-            a for a in atoms if a.predicate in ("inRoom", "nonTargetRoom", "inUnknownRoom")
+            a
+            for a in atoms
+            if a.predicate in ("inRoom", "nonTargetRoom", "inUnknownRoom", "uncertainRoom")
         }
         next_atoms = {a for a in atoms if a.predicate == "seeNextPlace"}
         assert atoms - room_atoms - next_atoms == expected

@@ -160,7 +160,11 @@ def test_objects_before_crossing_go_to_the_old_place(inference: SituationInferen
 
 
 def test_target_room_is_whole_situation(inference: SituationInference) -> None:
-    s = inference.reset(percept([obj("oven1", "Oven")], doors=["d1"], at_door="d1"))
+    s = inference.reset(percept([obj("oven1", "Oven")], doors=["d1"]))
+    # Never terminal at reset: the robot looks before it commits.
+    assert s == S("uncertainRoom() ∧ seeDoors() ∧ seeNonVisitedDoor(d1) ∧ notAllDoorsVisited()")
+    assert not inference.is_terminal and EXPLORE in inference.valid_behaviors()
+    s = inference.update(EXPLORE, result(doors=["d1"]))
     assert s == S("inRoom(kitchen) ∧ inTargetRoom()")
     assert inference.is_terminal
     assert inference.valid_behaviors() == ()
@@ -226,7 +230,8 @@ def test_reset_starts_a_new_episode(inference: SituationInference) -> None:
     inference.update(go_next("p2"), result(crossed="d1"))
     # The same id may be a different class in a new layout.
     s = inference.reset(percept([obj("sofa1", "Oven")]))
-    assert s == S("inRoom(kitchen) ∧ inTargetRoom()")
+    assert s == S("uncertainRoom() ∧ seeNoDoors() ∧ notAllDoorsVisited()")
+    assert inference.believed_room == "Kitchen"
     assert inference.current_place == "p1"
     assert [p.id for p in inference.semantic_map.places] == ["p1"]
 

@@ -37,6 +37,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     kb.add_argument("--json", action="store_true")
     world = sub.add_parser("world", help="world: tick and behavior cost against pymunk")
     world.add_argument("--json", action="store_true")
+    from wrra.envs.perception_bench_command import add_perception_parser
+
+    add_perception_parser(sub)
     sarsa = sub.add_parser("sarsa", help="SARSA step cost against a plain reference")
     sarsa.add_argument("--steps", type=int, default=20000)
 
@@ -119,6 +122,10 @@ def run(args: argparse.Namespace) -> int:
         rows = run_world_benchmark()
         print(json.dumps(rows, indent=2) if args.json else _table(rows))
         return 0
+    if name == "perception":
+        from wrra.envs.perception_bench_command import run_perception_command
+
+        return run_perception_command(args)
     from wrra.relational.bench import sarsa_step_cost
 
     cost = sarsa_step_cost(args.steps)

@@ -26,7 +26,7 @@ from typing import Any
 
 from wrra.errors import ConfigError
 
-__all__ = ["WorldConfig"]
+__all__ = ["NOISE_PRESETS", "WorldConfig"]
 
 _POSITIVE = "> 0"
 _NONNEG = ">= 0"
@@ -86,12 +86,6 @@ class WorldConfig:
     """Object camera frames per simulated second (rounded to whole ticks)."""
 
     # -- door camera -----------------------------------------------------------
-    object_cameras_see_other_rooms: bool = False
-    """Whether the object cameras report objects of other rooms seen through an open
-    door. Off by default: the robot attributes every object it sees to the place it is
-    in (the paper's place inference), so a glimpse of the kitchen's fridge from the
-    hallway would make it believe it is in the kitchen. Object markers are read, like
-    door markers, only inside their own room."""
     door_camera_fov_rad: float = math.radians(90.0)
     """Full field of view of the door camera in radians, centred on the heading."""
     door_camera_range_m: float = 8.0
@@ -111,7 +105,7 @@ class WorldConfig:
     odometer_rate_hz: float = 10.0
     """Odometer readings per simulated second (rounded to whole ticks)."""
 
-    # -- noise (all zero / perfect by default) --------------------------------
+    # -- noise (all zero / perfect by default; see ``WorldConfig.preset``) -------
     detection_probability: float = 1.0
     """Probability that a camera reports a visible object or door in one frame."""
     false_detection_rate: float = 0.0
@@ -122,13 +116,20 @@ class WorldConfig:
     range_noise_m: float = 0.0
     """Standard deviation in metres of the range of each camera detection."""
     bearing_noise_rad: float = 0.0
-    """Standard deviation in radians of the bearing of each camera detection."""
+    """Standard deviation in radians of the bearing of each camera detection (and of
+    the direction a door marker faces)."""
     laser_noise_m: float = 0.0
     """Standard deviation in metres of each laser range."""
     odometer_noise_m: float = 0.0
-    """Standard deviation in metres of each odometer position coordinate."""
+    """Odometry position drift: standard deviation in metres of the forward and the
+    sideways error of each motion, per square root of the metres driven (a random
+    walk: after ``d`` metres the error's spread is ``sqrt(d)`` times this)."""
     odometer_noise_rad: float = 0.0
-    """Standard deviation in radians of the odometer heading."""
+    """Odometry heading drift from driving: standard deviation in radians per square
+    root of the metres driven."""
+    odometer_turn_noise_rad: float = 0.0
+    """Odometry heading drift from turning: standard deviation in radians per square
+    root of the radians turned."""
 
     # -- behaviors (HLC) and control (LLC) -------------------------------------
     door_front_m: float = 0.7
@@ -210,6 +211,36 @@ class WorldConfig:
         _check_names(d)
         return cls(**dict(d))
 
+    @classmethod
+    def preset(cls, name: str, **overrides: Any) -> WorldConfig:
+        """A named sensor-noise setting, optionally with some fields changed.
+
+        ``"ideal"``: perfect sensors (the defaults). ``"realistic"``: the paper's
+        robot (a Pioneer 2DX with wheel odometry and a SICK-class laser, semantic
+        cameras that read QR codes through a Kinect-class RGB-D camera).
+        ``"hard"``: every noise several times worse. Each number and its source is
+        in :data:`NOISE_PRESETS`.
+
+        >>> WorldConfig.preset("realistic").detection_probability
+        0.9
+        >>> WorldConfig.preset("noisy")  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        wrra.errors.ConfigError: WorldConfig.preset: unknown preset 'noisy' (presets: ...)
+
+        Raises:
+            ConfigError: unknown preset name or override field, or an invalid value.
+        """
+        if not isinstance(name, str) or name not in NOISE_PRESETS:
+            raise ConfigError(
+                f"WorldConfig.preset: unknown preset {name!r} "
+                f"(presets: {', '.join(sorted(NOISE_PRESETS))})"
+            )
+        values = {field: value for field, (value, _source) in NOISE_PRESETS[name].items()}
+        _check_names(overrides)
+        values.update(overrides)
+        return cls(**values)
+
     def replace(self, **changes: Any) -> WorldConfig:
         """A copy with some fields changed, validated like a new config."""
         _check_names(changes)
@@ -232,7 +263,7 @@ class WorldConfig:
 
 
 _TUPLE_FIELDS = ("object_camera_offsets_rad", "false_detection_classes")
-_BOOL_FIELDS = ("object_cameras_see_other_rooms",)
+_BOOL_FIELDS: tuple[str, ...] = ()
 _RATE_FIELDS = ("object_camera_rate_hz", "door_camera_rate_hz", "laser_rate_hz", "odometer_rate_hz")
 _RULES: dict[str, str] = {
     "dt_s": _POSITIVE,
@@ -264,6 +295,7 @@ _RULES: dict[str, str] = {
     "laser_noise_m": _NONNEG,
     "odometer_noise_m": _NONNEG,
     "odometer_noise_rad": _NONNEG,
+    "odometer_turn_noise_rad": _NONNEG,
     "door_front_m": _POSITIVE,
     "pass_depth_m": _POSITIVE,
     "at_door_distance_m": _POSITIVE,
@@ -326,3 +358,82 @@ def _check_names(d: Mapping[str, Any]) -> None:
             close = difflib.get_close_matches(str(key), known, n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
             raise ConfigError(f"WorldConfig: unknown field {key!r}{hint}")
+
+
+#: The named noise settings of :meth:`WorldConfig.preset`: for each preset, each
+#: noise field's value and where it comes from. Fields not listed keep their default.
+NOISE_PRESETS: dict[str, dict[str, tuple[float, str]]] = {
+    "ideal": {
+        "detection_probability": (1.0, "perfect sensors: every visible marker is read"),
+        "false_detection_rate": (0.0, "perfect sensors"),
+        "range_noise_m": (0.0, "perfect sensors"),
+        "bearing_noise_rad": (0.0, "perfect sensors"),
+        "laser_noise_m": (0.0, "perfect sensors"),
+        "odometer_noise_m": (0.0, "perfect sensors"),
+        "odometer_noise_rad": (0.0, "perfect sensors"),
+        "odometer_turn_noise_rad": (0.0, "perfect sensors"),
+    },
+    "realistic": {
+        "detection_probability": (
+            0.9,
+            "the paper's semantic cameras read QR codes on objects and doors; at 1-6 m "
+            "and oblique views a Kinect-class 640x480 image misses some codes per frame",
+        ),
+        "false_detection_rate": (
+            0.01,
+            "QR codes carry Reed-Solomon error correction, so a wrongly decoded code is "
+            "rare: about one frame in a hundred",
+        ),
+        "range_noise_m": (
+            0.03,
+            "Kinect depth random error grows with the square of distance: a few mm at "
+            "1 m to about 4 cm at 5 m (Khoshelham and Elberink 2012); 3 cm at the "
+            "cameras' typical 3-4 m",
+        ),
+        "bearing_noise_rad": (
+            0.01,
+            "a code's centre located to a few pixels in a 640-pixel, 57-degree image "
+            "(0.0016 rad per pixel), plus the camera's mounting",
+        ),
+        "laser_noise_m": (
+            0.01,
+            "SICK LMS200 (the Pioneer's usual scanner): 5 mm statistical error (1 sigma) "
+            "in its data sheet, doubled for surfaces and mounting",
+        ),
+        "odometer_noise_m": (
+            0.02,
+            "Pioneer 2DX wheel odometry: a few centimetres of position error over a "
+            "4 m UMBmark square (Borenstein and Feng 1996), 2 cm per sqrt(m)",
+        ),
+        "odometer_noise_rad": (
+            0.01,
+            "heading drift while driving straight, about half a degree per sqrt(m) (same source)",
+        ),
+        "odometer_turn_noise_rad": (
+            0.02,
+            "heading error of differential-drive turns, about a degree per radian "
+            "turned (Borenstein and Feng 1996; motion-model alphas of Thrun et al., "
+            "Probabilistic Robotics, 2005)",
+        ),
+    },
+    "hard": {
+        "detection_probability": (
+            0.7,
+            "below the 0.8 of the noisy setting measured in the perception issue: "
+            "poor light, motion blur",
+        ),
+        "false_detection_rate": (0.1, "twice the 0.05 per frame of that setting"),
+        "range_noise_m": (
+            0.1,
+            "that setting's 0.1 m: Kinect depth error at 6-8 m (Khoshelham and Elberink 2012)",
+        ),
+        "bearing_noise_rad": (0.05, "that setting's 0.05 rad: about 30 pixels of error"),
+        "laser_noise_m": (
+            0.03,
+            "Hokuyo URG-04LX data sheet: +-30 mm up to 1 m, 3 % of the distance beyond",
+        ),
+        "odometer_noise_m": (0.05, "2.5 times the realistic drift: slippery floors, carpets"),
+        "odometer_noise_rad": (0.03, "3 times the realistic heading drift"),
+        "odometer_turn_noise_rad": (0.05, "2.5 times the realistic turn error"),
+    },
+}

@@ -71,19 +71,33 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
     ## Relational vocabulary
     | atom | true when |
     |---|---|
-    | ``inRoom(r)`` | ``r`` is the most likely room type for the objects seen in the current place |
-    | ``inTargetRoom()`` | the current place is inferred to be of the target type (episode ends) |
-    | ``nonTargetRoom(r)`` | the robot is in ``r`` and ``r`` is not the target type |
-    | ``inUnknownRoom()`` | no object has been seen in the current place yet |
+    | ``inRoom(r)`` | ``r`` is the likeliest room type of the place's objects, at P >= 0.5 |
+    | ``inTargetRoom()`` | ``inRoom`` of the target type: the episode ends (not at reset) |
+    | ``nonTargetRoom(r)`` | ``inRoom(r)`` holds and ``r`` is not the target type |
+    | ``uncertainRoom()`` | the place has objects, none of its types at P >= 0.5 |
+    | ``inUnknownRoom()`` | no object has been placed in the current place yet |
     | ``seeDoors()`` / ``seeNoDoors()`` | the door camera sees at least one / no door of the place |
     | ``seeNonVisitedDoor(d)`` | door ``d`` is seen and has not been passed through |
     | ``seeVisitedDoor(d)`` | door ``d`` is seen and has been passed through |
     | ``notAllDoorsVisited()``, ``allDoorsVisited()`` | some / no known door is unvisited |
     | ``seeNextPlace(p)`` | at a door, the robot sees the adjacent place ``p`` through it |
+    | ``targetLikelyBehind(d)`` | door ``d`` seen; objects glimpsed through it: target P >= 0.5 |
+    | ``targetUnlikelyBehind(d)`` | door ``d`` seen; objects glimpsed through it: other type P >= 0.5 |
     | ``findDoor()`` | behavior: search the room until the door camera sees a new door |
     | ``goToDoor(d)`` | behavior: drive to the front of door ``d`` |
     | ``goToNextPlace(p)`` | behavior: pass through the door into the adjacent place ``p`` |
     | ``exploration()`` | behavior: look around the room for objects |
+
+    Objects are assigned to places from sensed data only: each detection is placed
+    from the pose estimate of its frame and its range and bearing, and lies in the
+    place beyond a door when its line of sight crosses that door's gap (see
+    :mod:`wrra.perception.placement`). ``info["atom_probabilities"]`` gives each
+    atom's probability; ``info["places"]`` every place's belief, glimpsed places
+    included.
+
+    The thresholds are ``BELIEF_THRESHOLD`` and ``BEHIND_THRESHOLD`` of
+    :mod:`wrra.perception.situation_inference`. A start that looks like the target
+    room says ``uncertainRoom()``: the episode never ends at reset.
 
     ## Rewards
     Each step costs ``behavior_cost`` (1); an inapplicable behavior costs
@@ -100,7 +114,8 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
     ## Episode End
     Terminated when the robot infers ``inTargetRoom()``; ``info["success"]`` is true
     only if the robot truly is in a room of the target type. Truncated after
-    ``max_behaviors`` steps.
+    ``max_behaviors`` steps. ``reset`` never returns a terminal situation; ``step``
+    after termination raises ``RuntimeError`` (call ``reset``).
 
     ## Arguments
     - ``layout``: a preset name, a JSON path or a :class:`HouseLayout` (fixed house).
@@ -109,7 +124,10 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
     - ``houses``: with ``family``, draw from the first ``houses`` houses only.
     - ``target``: a room class overriding the layout's target.
     - ``max_behaviors``: steps before truncation (default 60).
-    - ``world_config``: a :class:`~wrra.envs.config.WorldConfig` or a dict of overrides.
+    - ``world_config``: a :class:`~wrra.envs.config.WorldConfig`, a dict of overrides
+      or a noise preset name (``"ideal"``, ``"realistic"``, ``"hard"``; see
+      :meth:`WorldConfig.preset`). ``wrra/House-v0`` and ``wrra/HouseEval-v0``
+      default to ``"realistic"``, ``wrra/PaperHouse-v0`` to ``"ideal"``.
     - ``rewards``: a :class:`Rewards`.
     - ``render_mode``: ``"rgb_array"`` or ``"human"`` (needs the ``render`` extra).
 
@@ -150,10 +168,12 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
             )
         if world_config is None:
             world_config = WorldConfig()
+        elif isinstance(world_config, str):
+            world_config = WorldConfig.preset(world_config)
         elif isinstance(world_config, dict):
             world_config = WorldConfig.from_dict(world_config)
         elif not isinstance(world_config, WorldConfig):
-            raise TypeError("HouseEnv: world_config must be a WorldConfig or a dict")
+            raise TypeError("HouseEnv: world_config must be a WorldConfig, a dict or a preset name")
         self._layout_spec = layout
         self._fixed_layout = None if layout is None else self._load_layout(layout)
         self.family = family
@@ -172,6 +192,7 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
         self._situation = Situation()
         self._n_behaviors = 0
         self._route_length = 0.0
+        self._done = False
         self._window = None
 
     # ------------------------------------------------------------------ helpers
@@ -255,6 +276,9 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
             "total_path_length": self.world.path_length,
             "route_length": self._route_length,
             "reward_terms": dict(terms),
+            "atom_probabilities": {str(a): q for a, q in p.atom_probabilities.items()},
+            "places": p.places(),
+            "pose_estimate": p.pose_estimate,
         }
 
     # ---------------------------------------------------------------- gym API
@@ -269,15 +293,22 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
         from wrra.envs.oracle import oracle_route
         from wrra.envs.world import World
         from wrra.kb import OmicsKB
-        from wrra.perception import SituationInference
+        from wrra.perception import PoseEstimator, SituationInference
 
         layout = self._choose_layout(options)
         layout = self._retarget(layout, options.get("target", self.target_override))
         self.layout = layout
         world_seed = int(self.np_random.integers(2**63 - 1))
         self.world = World(layout, self.world_config, rng=np.random.default_rng(world_seed))
-        self.perception = SituationInference(OmicsKB.load(), target=layout.target)
-        self._situation = self.perception.reset(self.world.sense())
+        self.perception = SituationInference(
+            OmicsKB.load(),
+            target=layout.target,
+            pose_estimator=PoseEstimator.from_config(self.world_config),
+        )
+        log = self._sensor_log()
+        percept = self.world.sense()
+        self._situation = self.perception.reset(percept, self._drain(log))
+        self._done = False
         self._n_behaviors = 0
         self._route_length = float(oracle_route(layout).length)
         info = self._info(None, False, {})
@@ -288,6 +319,11 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
     def step(self, action: Atom | str):
         if self.perception is None:
             raise RuntimeError("HouseEnv: call reset() before step()")
+        if self._done:
+            raise RuntimeError(
+                "HouseEnv: the episode has terminated (the robot inferred the target "
+                "room); call reset() before step()"
+            )
         behavior = parse_behavior(action)
         self._n_behaviors += 1
         terms = {"behavior": -self.rewards.behavior_cost}
@@ -297,9 +333,11 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
         if invalid:
             terms["invalid"] = -self.rewards.invalid_penalty
         else:
+            log = self._sensor_log()
             result = self._run(behavior)
-            self._situation = self.perception.update(behavior, result)
+            self._situation = self.perception.update(behavior, result, self._drain(log))
         terminated = self.perception.is_terminal
+        self._done = terminated
         if terminated:
             if self._true_room_class() == self.layout.target:
                 terms["success"] = self.rewards.success_reward
@@ -312,6 +350,25 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
         if self.render_mode == "human":
             self.render()
         return self._situation, reward, terminated, truncated, info
+
+    def _sensor_log(self) -> list:
+        """Start recording the sensor frames (perception reads every one of them)."""
+        sensors = self.world._sensors
+        sensors.log = []
+        return sensors.log
+
+    def _drain(self, log: list) -> list:
+        frames = list(log)
+        log.clear()
+        return frames
+
+    @property
+    def pose_estimator(self):
+        """The robot's pose estimate (:class:`~wrra.perception.PoseEstimator`):
+        odometry corrected at door markers, exact under ``"ideal"`` noise."""
+        if self.perception is None:
+            raise RuntimeError("HouseEnv: call reset() before reading the pose estimate")
+        return self.perception.estimator
 
     def _run(self, behavior: Atom) -> BehaviorResult:
         name = behavior.predicate
@@ -351,4 +408,13 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
     def __getstate__(self) -> dict[str, Any]:
         state = self.__dict__.copy()
         state["_window"] = None
+        if self.world is not None:
+            # The odometer integrates motion; a rebuilt world must continue from it.
+            state["_sensor_state"] = self.world._sensors.state()
         return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        sensor_state = state.pop("_sensor_state", None)
+        self.__dict__.update(state)
+        if sensor_state is not None:
+            self.world._sensors.restore(sensor_state)

@@ -9,9 +9,9 @@ ENV_IDS: tuple[str, ...] = ("wrra/PaperHouse-v0", "wrra/House-v0", "wrra/HouseEv
 _ENTRY_POINT = "wrra.envs.house_env:HouseEnv"
 
 _KWARGS: dict[str, dict[str, object]] = {
-    "wrra/PaperHouse-v0": {"layout": "paper", "target": "Kitchen"},
-    "wrra/House-v0": {"family": "train"},
-    "wrra/HouseEval-v0": {"family": "eval"},
+    "wrra/PaperHouse-v0": {"layout": "paper", "target": "Kitchen", "world_config": "ideal"},
+    "wrra/House-v0": {"family": "train", "world_config": "realistic"},
+    "wrra/HouseEval-v0": {"family": "eval", "world_config": "realistic"},
 }
 
 

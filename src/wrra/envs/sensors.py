@@ -2,26 +2,41 @@
 and an odometer, computed against the static geometry with numpy.
 
 All rays of one frame (laser beams, lines of sight to object footprint points and to
-door markers) go through one vectorized slab test (:func:`wrra.envs.geometry.slab`).
-Every random draw (missed and false detections, noise) comes from the world's
-generator, and none is made when the corresponding noise is off, so the noise-free
-default consumes no randomness.
+door markers) go through one vectorized slab test (:func:`wrra.envs.geometry.hit_times`).
+Object cameras report every object in line of sight, whichever room it is in: walls
+and furniture occlude, door gaps do not. Nothing here reads which room an object or
+the robot is in; the room views of :class:`~wrra.envs.geometry.RoomView` only narrow
+the boxes a ray can meet, and ``SensorSuite(..., full=True)`` casts every ray against
+every box of the house instead (the reference the fast path is tested against).
+
+The odometer integrates the true motion with a random-walk error (its reading
+drifts, like wheel odometry: position error grows with the square root of the
+distance driven, heading error with the distance driven and the angle turned).
+Every detection is stamped with the odometer's reading of its frame (``origin``).
+
+Every random draw (missed and false detections, noise, odometry error) comes from
+the world's generator, and none is made when the corresponding noise is off, so the
+noise-free default consumes no randomness.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
+from wrra.angles import TWO_PI as _TWO_PI
 from wrra.envs.config import WorldConfig
-from wrra.envs.geometry import RoomView, StaticGeometry, hit_times
-from wrra.perception.detections import DoorDetection, ObjectDetection, Pose
+from wrra.envs.geometry import Boxes, RoomView, StaticGeometry, hit_times
+from wrra.perception.detections import DoorDetection, ObjectDetection, Pose, SensorFrame
 
 __all__ = ["Frame", "SensorSuite", "camera_names"]
 
-_TWO_PI = 2.0 * math.pi
+#: A camera frame is reused while the pose moved less than this (metres, radians)
+#: since the last one; only without noise, where a new frame would read the same.
+SKIP_TOLERANCE_M = 1e-6
+SKIP_TOLERANCE_RAD = 1e-6
 
 
 def camera_names(offsets: tuple[float, ...]) -> tuple[str, ...]:
@@ -49,12 +64,25 @@ class SensorSuite:
         config: The world's configuration (fields of view, ranges, noise).
         geometry: The layout's static geometry.
         false_classes: Object classes a false detection draws from, sorted.
+        full: Cast every ray against every box of the house and read every frame
+            (the reference for the fast path: same results, much slower).
+
+    Attributes:
+        log: When a list, every frame read is appended to it as a
+            :class:`~wrra.perception.detections.SensorFrame` (``None``: not recorded).
     """
 
     def __init__(
-        self, config: WorldConfig, geometry: StaticGeometry, false_classes: tuple[str, ...]
+        self,
+        config: WorldConfig,
+        geometry: StaticGeometry,
+        false_classes: tuple[str, ...],
+        *,
+        full: bool = False,
     ) -> None:
         self.config = config
+        self.full = full
+        self.log: list[SensorFrame] | None = None
         self.geometry = geometry
         self.false_classes = false_classes
         c = config
@@ -94,6 +122,23 @@ class SensorSuite:
         self._point_clear = np.zeros(0, dtype=np.int8)
         self._door_clear = np.zeros(0, dtype=np.int8)
         self.noisy_values = c.range_noise_m > 0 or c.bearing_noise_rad > 0
+        self.noisy_odometry = (
+            c.odometer_noise_m > 0 or c.odometer_noise_rad > 0 or c.odometer_turn_noise_rad > 0
+        )
+        # A frame reads the same at the same pose only when nothing is random.
+        self.deterministic = not (
+            self.noisy_detection
+            or self.noisy_values
+            or c.false_detection_rate > 0
+            or c.laser_noise_m > 0
+        )
+        # Odometry: the true pose it last integrated to and its reading there.
+        self._odom_true: tuple[float, float, float] | None = None
+        self._odom_reading = Pose(0.0, 0.0, 0.0)
+        # The last camera frame: (x, y, th, room, objects, doors) for reuse.
+        self._last_frame: tuple | None = None
+        self._full_views: dict[str, RoomView] = {}
+        self.laser_range = c.laser_range_m
 
     # -- frames ----------------------------------------------------------------
 
@@ -110,14 +155,94 @@ class SensorSuite:
         doors: bool,
         false_ids: list[int],
     ) -> Frame:
-        """Read the requested sensors at pose ``(x, y, th)`` in ``view``'s room.
+        """Read the requested sensors at pose ``(x, y, th)``.
 
-        ``false_ids`` is a one-element counter of false detections so far (their ids
-        are ``false<n>``); it is incremented in place.
+        ``view`` narrows the boxes and objects a ray from here can meet (ignored with
+        ``full=True``). ``false_ids`` is a one-element counter of false detections so
+        far (their ids are ``false<n>``); it is incremented in place.
         """
+        stamp = self._advance_odometry(x, y, th, rng)
+        reuse = self._reusable(view.room, x, y, th) if (objects or doors) else None
+        if reuse is not None:
+            # Standing still without noise: the cameras would read the same frame.
+            laser_out = self._read(view, x, y, th, rng, laser, False, False, false_ids).laser
+            frame = Frame(
+                _restamp(reuse[0], stamp) if objects else None,
+                _restamp(reuse[1], stamp) if doors else None,
+                laser_out,
+            )
+        else:
+            if self.full:
+                view = self._full_view(view)
+            frame = self._read(view, x, y, th, rng, laser, objects, doors, false_ids, stamp)
+            if objects and doors and self.deterministic and not self.full:
+                self._last_frame = (x, y, th, view.room, frame.objects, frame.doors)
+        if self.log is not None:
+            self.log.append(
+                SensorFrame(
+                    stamp,
+                    frame.objects,
+                    frame.doors,
+                    None if frame.laser is None else frame.laser.copy(),
+                    self.laser_angles if frame.laser is not None else None,
+                    self.laser_range,
+                )
+            )
+        return frame
+
+    def _reusable(self, room: str, x: float, y: float, th: float) -> tuple | None:
+        last = self._last_frame
+        if last is None or self.full or not self.deterministic or last[3] != room:
+            return None
+        if abs(last[0] - x) > SKIP_TOLERANCE_M or abs(last[1] - y) > SKIP_TOLERANCE_M:
+            return None
+        if abs((last[2] - th + math.pi) % _TWO_PI - math.pi) > SKIP_TOLERANCE_RAD:
+            return None
+        return last[4], last[5]
+
+    def _full_view(self, view: RoomView) -> RoomView:
+        """``view`` with every box of the house and every object of the house local."""
+        full = self._full_views.get(view.room)
+        if full is not None:
+            return full
+        geo = self.geometry
+        boxes: Boxes = geo.boxes
+        points = geo.object_points
+        owner = geo.object_point_owner
+        full = RoomView(
+            room=view.room,
+            rect=view.rect,
+            local=boxes,
+            reach=boxes,
+            points=points,
+            point_owner=owner,
+            point_local=np.ones(len(points), dtype=bool),
+            point_column=np.array([boxes.column[int(k)] for k in owner], dtype=np.int64),
+            doors=view.doors,
+            door_points=view.door_points,
+            door_point_owner=view.door_point_owner,
+            object_boxes=view.object_boxes,
+            targets=np.ascontiguousarray(np.concatenate([points, view.door_points])),
+        )
+        self._full_views[view.room] = full
+        return full
+
+    def _read(
+        self,
+        view: RoomView,
+        x: float,
+        y: float,
+        th: float,
+        rng: np.random.Generator,
+        laser: bool,
+        objects: bool,
+        doors: bool,
+        false_ids: list[int],
+        stamp: Pose | None = None,
+    ) -> Frame:
         c = self.config
         origin = np.array((x, y))
-        if (x, y, view.room) != self._here:
+        if self.full or (x, y, view.room) != self._here:
             # What depends on the position only is kept while the robot turns in place:
             # offsets to the targets, field-of-view thresholds, and each sight line,
             # computed when first needed (1 clear, 0 hidden, -1 not yet known).
@@ -170,7 +295,16 @@ class SensorSuite:
         rays2: list[np.ndarray] = []
         if beams is not None:
             laser_out = tt[:n_laser].min(axis=1, initial=1.0)
-            escaped = np.flatnonzero(laser_out >= 1.0)
+            # A beam counts as stopped in pass 1 only if it stopped inside the room:
+            # a wall box of this room may run on past it, behind another room's box.
+            hx = x + laser_out * beams[:, 0]
+            hy = y + laser_out * beams[:, 1]
+            r = view.rect
+            pad = self.geometry.wall_radius + 1e-6
+            inside = (
+                (hx >= r.x0 - pad) & (hx <= r.x1 + pad) & (hy >= r.y0 - pad) & (hy <= r.y1 + pad)
+            )
+            escaped = np.flatnonzero((laser_out >= 1.0) | ~inside)
             n_escaped = len(escaped)
             rays2.append(beams[escaped])
         if far is not None and len(far):
@@ -200,7 +334,7 @@ class SensorSuite:
                 owners = view.point_owner[clear].tolist()
                 for owner, k in zip(owners, cam[clear].tolist(), strict=True):
                     seen[owner] = min(seen.get(owner, k), k)
-            obj_out = self._object_detections(seen, view.room, x, y, th, rng, false_ids)
+            obj_out = self._object_detections(seen, x, y, th, rng, false_ids, stamp)
         door_out: tuple[DoorDetection, ...] | None = None
         if doors:
             visible: list[int] = []
@@ -211,18 +345,61 @@ class SensorSuite:
                     self._door_clear[door_todo] = block.min(axis=1, initial=1.0) >= 1.0
                 clear = door_view[self._door_clear[door_view] == 1]
                 visible = sorted(set(view.door_point_owner[clear].tolist()))
-            door_out = self._door_detections(view, visible, x, y, th, rng)
+            door_out = self._door_detections(view, visible, x, y, th, rng, stamp)
         return Frame(obj_out, door_out, laser_out)
 
+    # -- odometry --------------------------------------------------------------
+
     def odometer(self, x: float, y: float, th: float, rng: np.random.Generator) -> Pose:
-        """The odometer's pose reading (true pose plus configured Gaussian noise)."""
+        """The odometer's reading after the robot moved to true pose ``(x, y, th)``.
+
+        Without odometry noise it is the true pose. With it, each motion since the
+        last reading is measured in the robot frame with a random-walk error: the
+        forward and sideways parts get Gaussian errors of standard deviation
+        ``odometer_noise_m * sqrt(d)`` for ``d`` metres driven, the turn one of
+        ``sqrt((odometer_noise_rad**2) * d + (odometer_turn_noise_rad**2) * |dθ|)``.
+        Splitting a motion into more readings does not change the error's spread.
+        """
+        return self._advance_odometry(x, y, th, rng)
+
+    def _advance_odometry(self, x: float, y: float, th: float, rng: np.random.Generator) -> Pose:
+        last = self._odom_true
+        self._odom_true = (x, y, th)
+        if last is None or not self.noisy_odometry:
+            self._odom_reading = Pose(x, y, (th + math.pi) % _TWO_PI - math.pi)
+            return self._odom_reading
+        px, py, pth = last
+        dx, dy = x - px, y - py
+        dth = (th - pth + math.pi) % _TWO_PI - math.pi
+        dist = math.hypot(dx, dy)
+        if dist < 1e-12 and abs(dth) < 1e-12:
+            return self._odom_reading
         c = self.config
-        if c.odometer_noise_m > 0:
-            x += float(rng.normal(0.0, c.odometer_noise_m))
-            y += float(rng.normal(0.0, c.odometer_noise_m))
-        if c.odometer_noise_rad > 0:
-            th += float(rng.normal(0.0, c.odometer_noise_rad))
-        return Pose(x, y, (th + math.pi) % _TWO_PI - math.pi)
+        cp, sp = math.cos(pth), math.sin(pth)
+        fwd, side = cp * dx + sp * dy, -sp * dx + cp * dy
+        if c.odometer_noise_m > 0 and dist > 0:
+            sd = c.odometer_noise_m * math.sqrt(dist)
+            fwd += float(rng.normal(0.0, sd))
+            side += float(rng.normal(0.0, sd))
+        var_th = c.odometer_noise_rad**2 * dist + c.odometer_turn_noise_rad**2 * abs(dth)
+        if var_th > 0:
+            dth += float(rng.normal(0.0, math.sqrt(var_th)))
+        r = self._odom_reading
+        cr, sr = math.cos(r.theta), math.sin(r.theta)
+        self._odom_reading = Pose(
+            r.x + cr * fwd - sr * side,
+            r.y + sr * fwd + cr * side,
+            (r.theta + dth + math.pi) % _TWO_PI - math.pi,
+        )
+        return self._odom_reading
+
+    def state(self) -> tuple:
+        """The odometer's integration state (restore it with :meth:`restore`)."""
+        return (self._odom_true, self._odom_reading)
+
+    def restore(self, state: tuple) -> None:
+        """Continue integrating odometry from a :meth:`state` taken earlier."""
+        self._odom_true, self._odom_reading = state
 
     # -- detections ------------------------------------------------------------
 
@@ -237,21 +414,18 @@ class SensorSuite:
     def _object_detections(
         self,
         seen: dict[int, int],
-        room: str,
         x: float,
         y: float,
         th: float,
         rng: np.random.Generator,
         false_ids: list[int],
+        stamp: Pose | None,
     ) -> tuple[ObjectDetection, ...]:
         c = self.config
         geo = self.geometry
         out = []
-        other_rooms = c.object_cameras_see_other_rooms
         for k in sorted(seen):
             o = geo.objects[k]
-            if not other_rooms and o.room != room:
-                continue
             if self.noisy_detection and rng.random() >= c.detection_probability:
                 continue
             ox, oy = self.object_centers[k]
@@ -259,7 +433,7 @@ class SensorSuite:
             r = math.hypot(ox - x, oy - y)
             if self.noisy_values:
                 b, r = self._noisy(rng, b, r)
-            out.append(ObjectDetection(o.id, o.object_class, b, r, self.cam_names[seen[k]]))
+            out.append(ObjectDetection(o.id, o.object_class, b, r, self.cam_names[seen[k]], stamp))
         if c.false_detection_rate > 0 and self.false_classes:
             for _ in range(int(rng.poisson(c.false_detection_rate))):
                 cam = int(rng.integers(len(self.cam_offsets)))
@@ -270,7 +444,9 @@ class SensorSuite:
                 r = float(rng.uniform(0.5, c.object_camera_range_m))
                 false_ids[0] += 1
                 b = (b + math.pi) % _TWO_PI - math.pi
-                out.append(ObjectDetection(f"false{false_ids[0]}", cls, b, r, self.cam_names[cam]))
+                out.append(
+                    ObjectDetection(f"false{false_ids[0]}", cls, b, r, self.cam_names[cam], stamp)
+                )
         return tuple(out)
 
     def _door_detections(
@@ -281,6 +457,7 @@ class SensorSuite:
         y: float,
         th: float,
         rng: np.random.Generator,
+        stamp: Pose | None,
     ) -> tuple[DoorDetection, ...]:
         c = self.config
         out = []
@@ -288,10 +465,26 @@ class SensorSuite:
             if self.noisy_detection and rng.random() >= c.detection_probability:
                 continue
             did = view.doors[k]
-            dx, dy = self.geometry.doors[did].center
+            door = self.geometry.doors[did]
+            dx, dy = door.center
             b = (math.atan2(dy - y, dx - x) - th + math.pi) % _TWO_PI - math.pi
             r = math.hypot(dx - x, dy - y)
+            # The marker faces into the robot's side of the wall (it is in sight).
+            nx, ny = door.normals[0]
+            if nx * (x - dx) + ny * (y - dy) < 0:
+                nx, ny = -nx, -ny
+            facing = math.atan2(ny, nx) - th
             if self.noisy_values:
                 b, r = self._noisy(rng, b, r)
-            out.append(DoorDetection(did, b, r))
+                if c.bearing_noise_rad > 0:
+                    facing += float(rng.normal(0.0, c.bearing_noise_rad))
+            facing = (facing + math.pi) % _TWO_PI - math.pi
+            out.append(DoorDetection(did, b, r, facing, door.width, stamp))
         return tuple(out)
+
+
+def _restamp(detections: tuple | None, stamp: Pose) -> tuple | None:
+    """The detections of a reused frame with the new frame's odometer stamp."""
+    if detections is None:
+        return None
+    return tuple(replace(d, origin=stamp) for d in detections)

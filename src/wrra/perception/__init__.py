@@ -3,6 +3,8 @@
 * :mod:`~wrra.perception.detections`: the typed sensor records the world produces.
 * :mod:`~wrra.perception.place_inference`: the paper's product rule over the
   objects of a place, through the knowledge base.
+* :mod:`~wrra.perception.pose_estimate`: odometry corrected at door markers.
+* :mod:`~wrra.perception.placement`: which place a detection lies in.
 * :mod:`~wrra.perception.semantic_map`: the topological and conceptual map of the
   paper's Fig. 2, with networkx and RDF (Turtle) export.
 * :mod:`~wrra.perception.situation_inference`: the ground situation of each step,
@@ -18,6 +20,7 @@ from wrra.perception.detections import (
     Outcome,
     Percept,
     Pose,
+    SensorFrame,
 )
 from wrra.perception.place_inference import (
     PlaceBelief,
@@ -25,6 +28,7 @@ from wrra.perception.place_inference import (
     RoomKB,
     most_likely_room,
 )
+from wrra.perception.pose_estimate import DoorLandmark, PoseEstimator
 from wrra.perception.semantic_map import (
     KNOWROB,
     WRRA,
@@ -44,6 +48,7 @@ __all__ = [
     "BehaviorResult",
     "Connection",
     "DoorDetection",
+    "DoorLandmark",
     "DoorNode",
     "MapBuilder",
     "ObjectDetection",
@@ -55,8 +60,10 @@ __all__ = [
     "PlaceInference",
     "PlaceNode",
     "Pose",
+    "PoseEstimator",
     "RoomKB",
     "SemanticMap",
+    "SensorFrame",
     "SituationInference",
     "most_likely_room",
 ]

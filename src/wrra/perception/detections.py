@@ -20,6 +20,7 @@ __all__ = [
     "Outcome",
     "Percept",
     "Pose",
+    "SensorFrame",
 ]
 
 
@@ -34,23 +35,40 @@ class Pose:
 
 @dataclass(frozen=True, slots=True)
 class ObjectDetection:
-    """One object seen by a semantic object camera."""
+    """One object seen by a semantic object camera.
+
+    ``origin`` is the odometer's pose when the frame was taken (``None`` in
+    hand-made records: perception then uses its current pose estimate). It does not
+    take part in equality.
+    """
 
     object_id: str
     object_class: str
     bearing: float
     range: float
     camera: str = "object"
+    origin: Pose | None = field(default=None, compare=False)
 
 
 @dataclass(frozen=True, slots=True)
 class DoorDetection:
-    """One door seen by the door camera (only doors of the room the robot is in:
-    door markers are mounted on the room side of each frame)."""
+    """One door marker seen by the door camera.
+
+    Markers are mounted on the room side of each door frame, like the paper's QR
+    codes, so the camera reads the markers of the doors of the room it is in. A
+    marker encodes its door's id and gap width; the camera also measures which way
+    the marker faces (``facing``: the bearing, in the robot frame, of the marker's
+    normal, which points into the robot's room). ``width`` and ``facing`` are
+    ``None`` in hand-made records that do not give them. ``origin`` is the odometer's
+    pose when the frame was taken (not part of equality).
+    """
 
     door_id: str
     bearing: float
     range: float
+    facing: float | None = None
+    width: float | None = None
+    origin: Pose | None = field(default=None, compare=False)
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -72,6 +90,24 @@ class Percept:
     def door_ids(self) -> tuple[str, ...]:
         """The ids of the doors seen, sorted."""
         return tuple(sorted({d.door_id for d in self.doors}))
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class SensorFrame:
+    """The sensors read at one instant during a behavior, in the order they were read.
+
+    ``origin`` is the odometer's pose at that instant; ``objects`` / ``doors`` /
+    ``laser`` are ``None`` for a sensor that was not due. ``laser_angles`` holds each
+    beam's bearing in the robot frame (radians), ``laser_range`` the scanner's
+    largest range (a beam reading it hit nothing).
+    """
+
+    origin: Pose
+    objects: tuple[ObjectDetection, ...] | None = None
+    doors: tuple[DoorDetection, ...] | None = None
+    laser: np.ndarray | None = None
+    laser_angles: np.ndarray | None = None
+    laser_range: float = 0.0
 
 
 class Outcome(enum.Enum):

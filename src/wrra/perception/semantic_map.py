@@ -8,8 +8,10 @@ The map has a topological part and a conceptual part:
   layout ids (``d1``, ...) and a global "visited" flag (true once the robot has
   passed through the door in either direction), and connections
   ``place -- door -- place``.
-* Conceptual: the objects seen, each with its class and the places it was seen
-  from, and for each place with objects its believed room class and the posterior
+* Conceptual: the objects seen, each with its class and the place it lies in
+  (the place the robot was in, or the place beyond a door it was seen through: see
+  :mod:`wrra.perception.placement`), and for each place with objects, including
+  places only glimpsed through a door, its believed room class and the posterior
   over room classes (see :mod:`wrra.perception.place_inference`).
 
 :class:`MapBuilder` is the mutable map the situation inference updates on every
@@ -26,7 +28,7 @@ it, the value handed out for inspection, rendering and export:
   ============  ==================  ===============================================
   connected     place -- place      ``door``: the door joining them (the edge key)
   at            door -- place       a door seen from, or leading into, the place
-  at            object -- place     the object was seen while in the place
+  at            object -- place     the object is assigned to the place
   isA           place -- concept    ``probability``: P(room class | objects);
                                     ``believed``: True for the argmax
   isA           object -- concept   ``probability`` 1.0
@@ -92,7 +94,8 @@ class PlaceNode:
         room: The believed room class, ``None`` while no object was seen there.
         posterior: ``(room class, probability)`` pairs sorted by class; empty when
             the room is unknown.
-        objects: Ids of the objects seen while in the place, in order of sighting.
+        objects: Ids of the objects assigned to the place (seen in it, or through a
+            door from the place next to it), in order of sighting.
         doors: Ids of the doors seen while in the place, in order of sighting.
         visited: The robot has been in the place (False for a place only seen
             through a door).
@@ -123,7 +126,8 @@ class DoorNode:
 
 @dataclass(frozen=True, slots=True)
 class ObjectNode:
-    """An object of the map: its id, class and the places it was seen from."""
+    """An object of the map: its id, class and the place it is assigned to (a
+    one-element tuple)."""
 
     id: str
     object_class: str
@@ -302,7 +306,8 @@ class MapBuilder:
         self._door_visited: set[str] = set()
         self._beyond: dict[tuple[str, str], str] = {}  # (door, from place) -> place
         self._connections: list[Connection] = []
-        self._beliefs: dict[str, PlaceBelief] = {}
+        self._beliefs: dict[tuple[str, bool], PlaceBelief] = {}
+        self._glimpsed: set[str] = set()  # objects only seen through a door so far
 
     # -- places -------------------------------------------------------------------
 
@@ -327,6 +332,10 @@ class MapBuilder:
         self._check_place(place)
         self._visited_places.add(place)
 
+    def is_visited(self, place: str) -> bool:
+        """True once the robot has been in ``place`` (not just seen it through a door)."""
+        return place in self._visited_places
+
     def mark_explored(self, place: str) -> None:
         self._check_place(place)
         self._explored.add(place)
@@ -345,17 +354,72 @@ class MapBuilder:
                 f"but earlier as {known!r}"
             )
 
-    def add_object(self, place: str, detection: ObjectDetection) -> bool:
-        """Record an object seen while in ``place``; True if it is new to the place."""
+    def add_object(self, place: str, detection: ObjectDetection, *, glimpse: bool = False) -> bool:
+        """Assign an object to ``place``; True if it is new to the place.
+
+        Each object belongs to one place. ``glimpse`` marks an object seen from
+        another place through a door: a later sighting from inside a place moves it
+        there, a glimpse never moves an object seen from inside its place.
+        """
         self.check_object(detection)
+        self._check_place(place)
+        oid = detection.object_id
         objects = self._objects[place]
-        if detection.object_id in objects:
+        if oid in objects:
+            if not glimpse and oid in self._glimpsed:
+                self._glimpsed.discard(oid)
+                self._changed(place)
             return False
-        objects[detection.object_id] = detection.object_class
-        self._object_class[detection.object_id] = detection.object_class
-        self._object_places.setdefault(detection.object_id, []).append(place)
-        self._beliefs.pop(place, None)
+        held = self._object_places.get(oid)
+        if held:
+            if glimpse or oid not in self._glimpsed:
+                return False
+            old = held[0]
+            del self._objects[old][oid]
+            self._changed(old)
+            held.clear()
+        objects[oid] = detection.object_class
+        self._object_class[oid] = detection.object_class
+        self._object_places.setdefault(oid, []).append(place)
+        if glimpse:
+            self._glimpsed.add(oid)
+        else:
+            self._glimpsed.discard(oid)
+        self._changed(place)
         return True
+
+    def move_object(self, object_id: str, place: str, *, glimpse: bool) -> None:
+        """Reassign a known object to ``place`` (perception learned better where it
+        lies, e.g. a door it was seen through became known)."""
+        self._check_place(place)
+        held = self._object_places.get(object_id)
+        if not held:
+            raise PerceptionError(f"unknown object {object_id!r}")
+        old = held[0]
+        cls = self._objects[old].pop(object_id)
+        self._changed(old)
+        held[:] = [place]
+        self._objects[place][object_id] = cls
+        if glimpse:
+            self._glimpsed.add(object_id)
+        else:
+            self._glimpsed.discard(object_id)
+        self._changed(place)
+
+    def is_glimpsed(self, object_id: str) -> bool:
+        """True for an object only seen through a door so far."""
+        return object_id in self._glimpsed
+
+    def doors_of(self, place: str) -> frozenset[str]:
+        """The doors known to bound ``place``: seen from it, passed or looked
+        through from it."""
+        linked = {d for (d, p) in self._beyond if p == place}
+        return frozenset(self._doors[place]) | linked
+
+    def place_of(self, object_id: str) -> str | None:
+        """The place an object is assigned to, ``None`` if unknown."""
+        held = self._object_places.get(object_id)
+        return held[0] if held else None
 
     def object_classes(self, place: str) -> tuple[str, ...]:
         """The classes of the place's objects, one entry per object, in sighting order."""
@@ -369,14 +433,25 @@ class MapBuilder:
     def has_objects(self, place: str) -> bool:
         return bool(self._objects[place])
 
-    def belief(self, place: str) -> PlaceBelief:
-        """The place's believed room and posterior (recomputed only after a change)."""
-        belief = self._beliefs.get(place)
+    def belief(self, place: str, *, inside_only: bool = False) -> PlaceBelief:
+        """The place's believed room and posterior (recomputed only after a change).
+
+        By default over all the place's objects, glimpsed ones included;
+        ``inside_only`` counts only the objects seen while in the place (what the
+        situation of the place the robot is in rests on).
+        """
+        key = (place, inside_only)
+        belief = self._beliefs.get(key)
         if belief is None:
             objects = self._objects[place]
-            belief = self.inference.infer(objects.values()) if objects else UNKNOWN_PLACE
-            self._beliefs[place] = belief
+            classes = [c for o, c in objects.items() if not (inside_only and o in self._glimpsed)]
+            belief = self.inference.infer(classes) if classes else UNKNOWN_PLACE
+            self._beliefs[key] = belief
         return belief
+
+    def _changed(self, place: str) -> None:
+        self._beliefs.pop((place, False), None)
+        self._beliefs.pop((place, True), None)
 
     # -- doors --------------------------------------------------------------------
 

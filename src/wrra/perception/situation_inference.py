@@ -10,17 +10,27 @@ Vocabulary, for the current place ``P``:
 * Places are ``p1``, ``p2``, ... in order of first sighting; the robot starts in
   ``p1``. Doors keep their layout ids. A door is *visited* once the robot has
   passed through it, in either direction (a global flag).
-* The objects of ``P`` are all distinct objects (by id) seen while the robot was in
-  ``P``, over all its visits. Its believed room is the argmax of
-  ``kb.room_posterior([class of each object], prior="uniform")``, recomputed only
-  when ``P``'s objects change.
+* Each object detection is placed from the pose estimate of its frame
+  (:mod:`wrra.perception.pose_estimate`) and assigned to the place it lies in
+  (:mod:`wrra.perception.placement`): ``P``, or the place beyond a door of ``P``
+  it was seen through (a new place, glimpsed only, when that door was never
+  passed). The objects of ``P`` are those seen while the robot was in ``P``, over
+  all its visits; its believed room is the argmax of
+  ``kb.room_posterior([class of each object], prior="uniform")``. Glimpsed objects
+  give the places beyond doors their beliefs (in the semantic map and the
+  ``targetLikelyBehind`` atoms); the robot's own place is judged only by what it
+  saw in it.
 * ``P`` has no object: ``inUnknownRoom()``. Until an ``exploration()`` has been run
   in ``P`` this is the whole situation (the paper's situation 4); once an
   exploration there found nothing, the door atoms below are added, so a room
   without objects does not trap the robot.
-* ``P`` has objects, believed room ``r``: ``inRoom(r)``; if ``r`` is the target
-  class, ``inTargetRoom()`` and nothing else (the paper's situation 5, terminal);
-  otherwise ``nonTargetRoom(r)`` plus the door atoms.
+* ``P`` has objects, believed room ``r`` with posterior at least
+  :data:`BELIEF_THRESHOLD`: ``inRoom(r)``; if ``r`` is the target class,
+  ``inTargetRoom()`` and nothing else (the paper's situation 5, terminal);
+  otherwise ``nonTargetRoom(r)`` plus the door atoms. Below the threshold,
+  ``uncertainRoom()`` plus the door atoms, so the robot looks further instead of
+  committing. At reset the situation is never terminal: a start that looks like
+  the target says ``uncertainRoom()`` until a behavior has been run.
 * Door atoms: ``seeDoors()`` if the door camera sees a door now, else
   ``seeNoDoors()``; ``seeNonVisitedDoor(d)`` / ``seeVisitedDoor(d)`` for each door
   ``d`` seen now; ``allDoorsVisited()`` if ``P``'s doors have been surveyed (an
@@ -31,7 +41,11 @@ Vocabulary, for the current place ``P``:
   door for all of them; and, if the robot is at a door ``d`` it sees now,
   ``seeNextPlace(q)`` with ``q`` the place beyond ``d``: the known one if ``d`` was
   passed (or looked through) from ``P`` before, else a new place id reserved now
-  and used when the robot then passes ``d``.
+  and used when the robot then passes ``d``. For each door ``d`` seen now whose
+  place beyond was glimpsed but not entered: ``targetLikelyBehind(d)`` when its
+  objects give the target class a posterior of at least :data:`BEHIND_THRESHOLD`,
+  ``targetUnlikelyBehind(d)`` when they make another class its room at
+  :data:`BELIEF_THRESHOLD`.
 
 Valid behaviors (none in a terminal situation): ``findDoor()``, ``exploration()``,
 ``goToDoor(d)`` for each door seen now and ``goToNextPlace(q)`` for the
@@ -50,12 +64,22 @@ inRoom(livingroom) ∧ nonTargetRoom(livingroom) ∧ seeNoDoors() ∧ notAllDoor
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from functools import lru_cache
 
+import numpy as np
+
 from wrra.errors import UnknownConceptError
-from wrra.perception.detections import BehaviorResult, ObjectDetection, Percept
+from wrra.perception.detections import (
+    BehaviorResult,
+    ObjectDetection,
+    Percept,
+    Pose,
+    SensorFrame,
+)
 from wrra.perception.place_inference import PlaceBelief, PlaceInference, RoomKB
+from wrra.perception.placement import PlaceExtent, crosses_door, detection_point
+from wrra.perception.pose_estimate import PoseEstimator
 from wrra.perception.semantic_map import MapBuilder, PerceptionError, SemanticMap
 from wrra.relational.logic import Atom, Situation
 
@@ -64,10 +88,20 @@ try:
 except ImportError:  # a knowledge-base package that does not re-export it
     from wrra.kb.names import constant_name
 
-__all__ = ["SituationInference"]
+__all__ = ["BEHIND_THRESHOLD", "BELIEF_THRESHOLD", "SituationInference"]
+
+#: ``inRoom(r)`` (and ``inTargetRoom()``) hold only when the place's posterior of
+#: ``r`` reaches this: ``r`` is more likely than every other room type together.
+#: Below it the situation says ``uncertainRoom()`` and keeps the door atoms.
+BELIEF_THRESHOLD = 0.5
+#: ``targetLikelyBehind(d)`` holds when the objects glimpsed through ``d`` give the
+#: target type at least this posterior; ``targetUnlikelyBehind(d)`` when they make
+#: another type confidently (``BELIEF_THRESHOLD``) the place beyond.
+BEHIND_THRESHOLD = 0.5
 
 IN_TARGET_ROOM = Atom("inTargetRoom")
 IN_UNKNOWN_ROOM = Atom("inUnknownRoom")
+UNCERTAIN_ROOM = Atom("uncertainRoom")
 SEE_DOORS = Atom("seeDoors")
 SEE_NO_DOORS = Atom("seeNoDoors")
 NOT_ALL_DOORS_VISITED = Atom("notAllDoorsVisited")
@@ -91,54 +125,105 @@ class SituationInference:
         target: The target room class, e.g. ``"Kitchen"``.
         prior: The room prior passed to ``kb.room_posterior`` (the paper's is
             ``"uniform"``).
+        pose_estimator: Turns the odometer stamps of the detections into map poses
+            (corrected at door markers); exact dead reckoning when ``None``.
+        belief_threshold: See :data:`BELIEF_THRESHOLD`.
+        behind_threshold: See :data:`BEHIND_THRESHOLD`.
 
     Raises:
         UnknownConceptError: ``target`` is not one of ``kb.rooms``.
     """
 
-    def __init__(self, kb: RoomKB, target: str, *, prior: str = "uniform") -> None:
+    def __init__(
+        self,
+        kb: RoomKB,
+        target: str,
+        *,
+        prior: str = "uniform",
+        pose_estimator: PoseEstimator | None = None,
+        belief_threshold: float = BELIEF_THRESHOLD,
+        behind_threshold: float = BEHIND_THRESHOLD,
+    ) -> None:
         rooms = tuple(kb.rooms)
         if target not in rooms:
             raise UnknownConceptError(
                 f"target room {target!r} is not a room of the knowledge base "
                 f"(rooms: {', '.join(sorted(rooms))})"
             )
+        for name, value in (
+            ("belief_threshold", belief_threshold),
+            ("behind_threshold", behind_threshold),
+        ):
+            if not 0.0 <= value <= 1.0:
+                raise ValueError(f"SituationInference: {name} must be in [0, 1], got {value!r}")
         self.kb = kb
         self.target = target
+        self.belief_threshold = float(belief_threshold)
+        self.behind_threshold = float(behind_threshold)
+        self.estimator = pose_estimator if pose_estimator is not None else PoseEstimator()
         self._target_constant = constant_name(target)
         self._inference = PlaceInference(kb, prior=prior)
         self._checked_classes: set[str] = set()
         self._map: MapBuilder | None = None
         self._place = ""
         self._situation = Situation()
+        self._probabilities: dict[Atom, float] = {}
         self._next: tuple[str, str] | None = None  # (door at, place beyond)
         self._valid: tuple[Atom, ...] = ()
         self._doors_seen: tuple[str, ...] = ()
         self._snapshot: SemanticMap | None = None
         self._surveyed: set[str] = set()  # places whose doors have been looked for
+        self._extents: dict[str, PlaceExtent] = {}
+        self._unplaced: set[str] = set()
+        # Where each object was seen from, per place: (origin, point) of the first
+        # sighting there, to re-place it when a door of that place becomes known.
+        self._sightings: dict[tuple[str, str], tuple[tuple, tuple, ObjectDetection]] = {}
+        self._behaviors = 0
 
     # -- episode ------------------------------------------------------------------
 
-    def reset(self, percept: Percept) -> Situation:
-        """Start a new episode in place ``p1``; the percept's objects and doors count
-        for ``p1``."""
-        self._check_objects(percept.objects, against_map=False)
+    def reset(self, percept: Percept, frames: Sequence[SensorFrame] | None = None) -> Situation:
+        """Start a new episode in place ``p1``.
+
+        ``frames`` are the sensor frames read so far (the world's first reading); by
+        default the percept is the only frame. The situation at reset is never
+        terminal: a start that looks like the target room says ``uncertainRoom()``
+        until a behavior has been run there.
+        """
+        frames = self._frames(percept, frames)
+        self._check_objects((d for f in frames for d in (f.objects or ())), against_map=False)
         self._map = MapBuilder(self._inference)
         self._surveyed = set()
+        self._extents = {}
+        self._unplaced = set()
+        self._sightings = {}
+        self._behaviors = 0
+        self.estimator.reset(frames[0].origin if frames[0].origin is not None else percept.pose)
         self._place = self._map.new_place()
         self._map.enter(self._place)
-        for detection in percept.objects:
-            self._map.add_object(self._place, detection)
+        self._fold(frames, crossed=None)
         return self._perceive(percept)
 
-    def update(self, behavior: Atom | str, result: BehaviorResult) -> Situation:
+    def update(
+        self,
+        behavior: Atom | str,
+        result: BehaviorResult,
+        frames: Sequence[SensorFrame] | None = None,
+    ) -> Situation:
         """Fold one behavior's result into the map and infer the new situation.
 
-        Objects seen before a door crossing go to the place the robot was in; a
+        ``frames`` are the sensor frames read during the behavior, in order, ending
+        with the final percept's (as :class:`~wrra.envs.sensors.SensorSuite` logs
+        them). Without them the result's own lists stand in: objects seen before a
+        door crossing, the crossing, the other objects and the final percept.
+
+        Each frame moves the pose estimate (its odometer stamp), corrects it with the
+        door markers in view, grows the laser's extent of the current place and
+        places each object detection (:mod:`wrra.perception.placement`): in the
+        current place, in the place beyond a door it was seen through, or nowhere. A
         crossing moves the robot to the place beyond the door (marking the door
-        visited and connecting the two places); the other objects (and those of the
-        final percept) go to the current place; an ``exploration()`` marks the
-        current place explored.
+        visited and connecting the two places) once the estimate has passed the
+        door's wall line; an ``exploration()`` marks the current place explored.
 
         Raises:
             PerceptionError: ``reset`` was not called, or an object changed class.
@@ -149,31 +234,162 @@ class SituationInference:
         if isinstance(behavior, str):
             behavior = Atom.parse(behavior)
         percept = result.percept
+        legacy = frames is None
+        frames = self._result_frames(result) if legacy else self._frames(percept, frames)
         # Check everything that can fail before changing the map.
-        self._check_objects(
-            (*result.objects_seen_before_crossing, *result.objects_seen, *percept.objects)
-        )
-        for detection in result.objects_seen_before_crossing:
-            m.add_object(self._place, detection)
-        door = result.crossed_door
-        if door is not None:
-            beyond = m.beyond(door, self._place)
-            if beyond is None:
-                beyond = m.new_place()
-                m.link(door, self._place, beyond)
-            m.mark_door_visited(door)
-            m.enter(beyond)
-            self._place = beyond
-        for detection in (*result.objects_seen, *percept.objects):
-            m.add_object(self._place, detection)
-        for seen in result.doors_seen:
-            m.see_door(self._place, seen)
+        self._check_objects(d for f in frames for d in (f.objects or ()))
+        self._behaviors += 1
+        self._fold(frames, crossed=result.crossed_door)
+        if legacy:
+            for seen in result.doors_seen:
+                m.see_door(self._place, seen)
         if behavior.predicate == EXPLORATION.predicate and not behavior.args:
             m.mark_explored(self._place)
             self._surveyed.add(self._place)
         elif behavior == FIND_DOOR and not result.succeeded:
             self._surveyed.add(self._place)
         return self._perceive(percept)
+
+    # -- frames -------------------------------------------------------------------
+
+    @staticmethod
+    def _frames(percept: Percept, frames: Sequence[SensorFrame] | None) -> list[SensorFrame]:
+        if frames:
+            return list(frames)
+        return [SensorFrame(percept.pose, percept.objects, percept.doors)]
+
+    def _result_frames(self, result: BehaviorResult) -> list[SensorFrame]:
+        # Records without a frame log: the objects before the crossing, a frame
+        # marking the crossing (``laser_range`` -1), then the rest.
+        percept = result.percept
+        out = [SensorFrame(self.estimator.pose, tuple(result.objects_seen_before_crossing))]
+        if result.crossed_door is not None:
+            out.append(SensorFrame(self.estimator.pose, laser_range=-1.0))
+        out.append(SensorFrame(self.estimator.pose, tuple(result.objects_seen)))
+        out.append(SensorFrame(percept.pose, percept.objects, percept.doors))
+        return out
+
+    def _fold(self, frames: Sequence[SensorFrame], crossed: str | None) -> None:
+        m = self._require_map()
+        est = self.estimator
+        pending = crossed
+        side = self._door_side(crossed) if crossed is not None else None
+        for frame in frames:
+            pose = est.predict(frame.origin) if frame.origin is not None else est.pose
+            if pending is not None:
+                if frame.laser_range < 0:
+                    now = True
+                elif side is None:
+                    now = frame is frames[-1]
+                else:
+                    now = self._door_side(pending) != side
+                if now:
+                    self._cross(pending)
+                    pending = None
+            place = self._place
+            for door in frame.doors or ():
+                pose = est.observe_door(door)
+                m.see_door(place, door.door_id)
+            if frame.laser is not None and frame.laser_angles is not None:
+                self._extent(place).add_scan(
+                    pose,
+                    np.asarray(frame.laser, dtype=float),
+                    np.asarray(frame.laser_angles, dtype=float),
+                    frame.laser_range,
+                    self._door_marks(place),
+                )
+            for detection in frame.objects or ():
+                self._place_object(detection, pose)
+        if pending is not None:
+            self._cross(pending)
+        self._replace_objects()
+
+    def _replace_objects(self) -> None:
+        """Move objects whose every sighting from a place went through a door of it
+        that is known now (it was not when they were seen) to the place beyond."""
+        m = self._require_map()
+        by_object: dict[str, list[tuple[str, tuple, tuple, ObjectDetection]]] = {}
+        for (oid, place), (origin, point, det) in self._sightings.items():
+            by_object.setdefault(oid, []).append((place, origin, point, det))
+        for oid, seen in by_object.items():
+            held = m.place_of(oid)
+            if held is None and oid not in self._unplaced:
+                continue
+            if held is not None and m.is_glimpsed(oid):
+                continue
+            from_here = [s for s in seen if s[0] == held] if held is not None else seen
+            if not from_here:
+                continue
+            place = from_here[0][0]
+            target = None
+            for mark in self._door_marks(place):
+                if all(crosses_door(o, q, mark) for _, o, q, _ in from_here):
+                    target = mark.id
+                    break
+            if target is None:
+                continue
+            beyond = m.beyond(target, place)
+            if beyond is None:
+                beyond = m.new_place()
+                m.link(target, place, beyond)
+            if held is None:
+                self._unplaced.discard(oid)
+                m.add_object(beyond, from_here[0][3], glimpse=True)
+            elif beyond != held:
+                m.move_object(oid, beyond, glimpse=True)
+
+    def _door_side(self, door: str) -> bool | None:
+        """Which side of ``door``'s wall line the estimate is on (``None``: unknown)."""
+        mark = self.estimator.landmark(door)
+        if mark is None or not mark.normals:
+            return None
+        p = self.estimator.pose
+        n = mark.normals[0]
+        return (p.x - mark.position[0]) * np.cos(n) + (p.y - mark.position[1]) * np.sin(n) > 0
+
+    def _cross(self, door: str) -> None:
+        m = self._require_map()
+        beyond = m.beyond(door, self._place)
+        if beyond is None:
+            beyond = m.new_place()
+            m.link(door, self._place, beyond)
+        m.mark_door_visited(door)
+        m.enter(beyond)
+        self._place = beyond
+
+    def _extent(self, place: str) -> PlaceExtent:
+        ext = self._extents.get(place)
+        if ext is None:
+            ext = self._extents[place] = PlaceExtent()
+        return ext
+
+    def _door_marks(self, place: str) -> list:
+        m = self._require_map()
+        est = self.estimator
+        marks = (est.landmark(d) for d in sorted(m.doors_of(place)))
+        return [mark for mark in marks if mark is not None]
+
+    def _place_object(self, detection: ObjectDetection, pose: Pose) -> None:
+        m = self._require_map()
+        place = self._place
+        point = detection_point(pose, detection.bearing, detection.range)
+        origin = (pose.x, pose.y)
+        for mark in self._door_marks(place):
+            if crosses_door(origin, point, mark):
+                beyond = m.beyond(mark.id, place)
+                if beyond is None:
+                    beyond = m.new_place()
+                    m.link(mark.id, place, beyond)
+                m.add_object(beyond, detection, glimpse=True)
+                return
+        self._sightings.setdefault((detection.object_id, place), (origin, point, detection))
+        if not self._extent(place).contains(point):
+            # Seen through a door not known yet: better unplaced than misplaced.
+            if m.place_of(detection.object_id) is None:
+                self._unplaced.add(detection.object_id)
+            return
+        self._unplaced.discard(detection.object_id)
+        m.add_object(place, detection)
 
     def _check_objects(
         self, detections: Iterable[ObjectDetection], *, against_map: bool = True
@@ -209,24 +425,41 @@ class SituationInference:
         self._doors_seen = doors_seen
         self._snapshot = None
         self._next = None
-        belief = m.belief(place)
+        # The robot's own place is judged by what it saw there, not through a door.
+        belief = m.belief(place, inside_only=True)
         atoms: list[Atom] = []
+        probs: dict[Atom, float] = {}
         terminal = False
         if belief.room is None:
             atoms.append(IN_UNKNOWN_ROOM)
             with_doors = m.is_explored(place)
         else:
+            for room_class, p in belief.posterior:
+                probs[_atom("inRoom", constant_name(room_class))] = p
             room = constant_name(belief.room)
-            atoms.append(_atom("inRoom", room))
-            if room == self._target_constant:
-                atoms.append(IN_TARGET_ROOM)
-                terminal = True
+            confident = belief.probability(belief.room) >= self.belief_threshold
+            is_target = room == self._target_constant
+            if confident and is_target and self._behaviors == 0:
+                confident = False  # never terminal at reset: look before committing
+            if not confident:
+                atoms.append(UNCERTAIN_ROOM)
+                probs[UNCERTAIN_ROOM] = 1.0 - belief.probability(belief.room)
             else:
-                atoms.append(_atom("nonTargetRoom", room))
+                atoms.append(_atom("inRoom", room))
+                if is_target:
+                    atoms.append(IN_TARGET_ROOM)
+                    terminal = True
+                else:
+                    atoms.append(_atom("nonTargetRoom", room))
+                    probs[_atom("nonTargetRoom", room)] = belief.probability(belief.room)
+            probs[IN_TARGET_ROOM] = belief.probability(self.target)
             with_doors = not terminal
         if with_doors:
-            atoms.extend(self._door_atoms(m, place, percept, doors_seen))
+            atoms.extend(self._door_atoms(m, place, percept, doors_seen, probs))
         self._situation = Situation(frozenset(atoms))
+        for atom in atoms:
+            probs.setdefault(atom, 1.0)
+        self._probabilities = probs
         if terminal:
             self._valid = ()
         else:
@@ -237,12 +470,18 @@ class SituationInference:
         return self._situation
 
     def _door_atoms(
-        self, m: MapBuilder, place: str, percept: Percept, doors_seen: tuple[str, ...]
+        self,
+        m: MapBuilder,
+        place: str,
+        percept: Percept,
+        doors_seen: tuple[str, ...],
+        probs: dict[Atom, float],
     ) -> list[Atom]:
         atoms = [SEE_DOORS if doors_seen else SEE_NO_DOORS]
         for door in doors_seen:
             visited = m.door_visited(door)
             atoms.append(_atom("seeVisitedDoor" if visited else "seeNonVisitedDoor", door))
+            atoms.extend(self._behind_atoms(m, place, door, probs))
         known = m.known_doors(place)
         if place in self._surveyed and known and all(m.door_visited(d) for d in known):
             atoms.append(ALL_DOORS_VISITED)
@@ -257,6 +496,28 @@ class SituationInference:
             self._next = (door, beyond)
             atoms.append(_atom("seeNextPlace", beyond))
         return atoms
+
+    def _behind_atoms(
+        self, m: MapBuilder, place: str, door: str, probs: dict[Atom, float]
+    ) -> list[Atom]:
+        beyond = m.beyond(door, place)
+        if beyond is None or m.is_visited(beyond):
+            return []  # only what was glimpsed of a place not entered yet
+        belief = m.belief(beyond)
+        if belief.room is None:
+            return []
+        p_target = belief.probability(self.target)
+        likely = _atom("targetLikelyBehind", door)
+        unlikely = _atom("targetUnlikelyBehind", door)
+        probs[likely] = p_target
+        probs[unlikely] = 1.0 - p_target
+        if p_target >= self.behind_threshold:
+            return [likely]
+        if belief.room != self.target and (
+            belief.probability(belief.room) >= self.belief_threshold
+        ):
+            return [unlikely]
+        return []
 
     # -- queries ------------------------------------------------------------------
 
@@ -274,8 +535,8 @@ class SituationInference:
 
     @property
     def belief(self) -> PlaceBelief:
-        """The current place's believed room and posterior."""
-        return self._require_map().belief(self._place)
+        """The current place's believed room and posterior (objects seen in it)."""
+        return self._require_map().belief(self._place, inside_only=True)
 
     @property
     def believed_room(self) -> str | None:
@@ -286,6 +547,42 @@ class SituationInference:
     def posterior(self) -> dict[str, float]:
         """The current place's room posterior (empty when unknown)."""
         return self.belief.as_dict()
+
+    @property
+    def atom_probabilities(self) -> dict[Atom, float]:
+        """The probability of each atom of the situation (1.0 for the atoms that
+        are not uncertain) and of the belief atoms that did not reach their
+        threshold: ``inRoom(r)`` for every room type of the current place's
+        posterior, ``inTargetRoom()``, ``uncertainRoom()`` (1 - the best
+        posterior), ``targetLikelyBehind(d)`` / ``targetUnlikelyBehind(d)`` for
+        each door in view with objects glimpsed beyond it (P(target) and 1 - it)."""
+        self._require_map()
+        return dict(self._probabilities)
+
+    @property
+    def pose_estimate(self) -> Pose:
+        """The robot's pose estimate in the map frame."""
+        return self.estimator.pose
+
+    @property
+    def unplaced_objects(self) -> frozenset[str]:
+        """Objects seen that could not be placed (beyond a door not yet known)."""
+        return frozenset(self._unplaced)
+
+    def places(self) -> dict[str, dict[str, object]]:
+        """Every place of the map with its belief: ``room`` (argmax class or
+        ``None``), ``posterior``, ``objects`` (ids), ``visited`` (the robot has been
+        there; False for a place only glimpsed through a door)."""
+        snap = self.semantic_map
+        return {
+            p.id: {
+                "room": p.room,
+                "posterior": dict(p.posterior),
+                "objects": p.objects,
+                "visited": p.visited,
+            }
+            for p in snap.places
+        }
 
     @property
     def is_terminal(self) -> bool:

@@ -2,7 +2,7 @@
 
 | predicate | arity | true when |
 |---|---|---|
-| ``inRoom(r)`` | 1 | ``r`` is the most likely room type of the current place |
+| ``inRoom(r)`` | 1 | ``r`` is the most likely room type of the current place, at P >= 0.5 |
 | ``inTargetRoom()`` | 0 | the current place is inferred to be of the target type |
 | ``nonTargetRoom(r)`` | 1 | the robot is in ``r`` and ``r`` is not the target type |
 | ``inUnknownRoom()`` | 0 | no object has been seen in the current place yet |
@@ -11,6 +11,9 @@
 | ``seeVisitedDoor(d)`` | 1 | door ``d`` is seen and has been passed through |
 | ``notAllDoorsVisited()``, ``allDoorsVisited()`` | 0 | some / no known door is unvisited |
 | ``seeNextPlace(p)`` | 1 | at a door, the robot sees the adjacent place ``p`` through it |
+| ``uncertainRoom()`` | 0 | the current place has objects, but no room type reaches posterior 0.5 |
+| ``targetLikelyBehind(d)`` | 1 | door ``d`` seen; objects glimpsed through it: target P >= 0.5 |
+| ``targetUnlikelyBehind(d)`` | 1 | door ``d`` seen; glimpsed objects: other type P >= 0.5 |
 
 Behaviors: ``findDoor()``, ``goToDoor(d)``, ``goToNextPlace(p)``, ``exploration()``.
 """
@@ -40,8 +43,12 @@ PREDICATE_ARITY: dict[str, int] = {
     "seeNonVisitedDoor": 1,
     "seeVisitedDoor": 1,
     "seeNextPlace": 1,
+    # Probabilistic predicates (perception's thresholds on the place posteriors).
+    "uncertainRoom": 0,
+    "targetLikelyBehind": 1,
+    "targetUnlikelyBehind": 1,
 }
-assert tuple(PREDICATE_ARITY) == PREDICATE_ORDER
+assert tuple(PREDICATE_ARITY)[: len(PREDICATE_ORDER)] == PREDICATE_ORDER
 
 BEHAVIOR_ARITY: dict[str, int] = {
     "findDoor": 0,

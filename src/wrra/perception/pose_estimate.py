@@ -1,0 +1,246 @@
+"""The robot's pose estimate: odometry, corrected when a door marker is seen again.
+
+Door markers are the landmarks (the paper's QR codes): the first sighting of a door
+places it in the map from the current estimate; every later sighting compares where
+the marker is seen with where the map has it and pulls the estimate towards
+agreement. The gain is a scalar Kalman gain per quantity (position, heading): the
+estimate's variance grows with the odometry's random walk and shrinks at each
+correction, a landmark keeps the variance the estimate had when it was placed.
+The map frame is the odometry frame at the start of the episode.
+
+Without odometry noise the estimate is the odometry reading, exactly.
+
+>>> est = PoseEstimator(odometer_noise_m=0.02, bearing_noise_rad=0.01)
+>>> est.reset(Pose(0.0, 0.0, 0.0))
+Pose(x=0.0, y=0.0, theta=0.0)
+>>> est.observe_door(DoorDetection("d1", bearing=0.0, range=3.0, facing=math.pi))
+Pose(x=0.0, y=0.0, theta=0.0)
+>>> est.landmark("d1").position
+(3.0, 0.0)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from wrra.angles import wrap_angle
+from wrra.perception.detections import DoorDetection, Pose
+
+__all__ = ["DoorLandmark", "PoseEstimator"]
+
+
+@dataclass(frozen=True, slots=True)
+class DoorLandmark:
+    """A door marker's place in the map.
+
+    Attributes:
+        id: The door id the marker encodes.
+        position: The door's centre in the map frame (metres).
+        normals: Map-frame directions (radians) of the marker faces seen so far, one
+            per side of the wall (each points into the room it was seen from).
+        width: The gap width the marker encodes (metres), ``None`` if unknown.
+        variance: Position variance (m²) the estimate had when the door was placed.
+    """
+
+    id: str
+    position: tuple[float, float]
+    normals: tuple[float, ...]
+    width: float | None
+    variance: float
+
+    @property
+    def wall_direction(self) -> float | None:
+        """The wall's direction (radians, modulo pi) or ``None`` with no face seen."""
+        return None if not self.normals else wrap_angle(self.normals[0] + math.pi / 2)
+
+
+class PoseEstimator:
+    """Odometry dead reckoning with door-marker corrections.
+
+    Args:
+        odometer_noise_m: The odometer's position drift per sqrt(metre) driven.
+        odometer_noise_rad: Its heading drift per sqrt(metre) driven.
+        odometer_turn_noise_rad: Its heading drift per sqrt(radian) turned.
+        range_noise_m: Standard deviation of a marker's range.
+        bearing_noise_rad: Standard deviation of a marker's bearing and facing.
+    """
+
+    def __init__(
+        self,
+        *,
+        odometer_noise_m: float = 0.0,
+        odometer_noise_rad: float = 0.0,
+        odometer_turn_noise_rad: float = 0.0,
+        range_noise_m: float = 0.0,
+        bearing_noise_rad: float = 0.0,
+    ) -> None:
+        for name, value in (
+            ("odometer_noise_m", odometer_noise_m),
+            ("odometer_noise_rad", odometer_noise_rad),
+            ("odometer_turn_noise_rad", odometer_turn_noise_rad),
+            ("range_noise_m", range_noise_m),
+            ("bearing_noise_rad", bearing_noise_rad),
+        ):
+            if not math.isfinite(value) or value < 0:
+                raise ValueError(f"PoseEstimator: {name} must be a number >= 0, got {value!r}")
+        self.odometer_noise_m = odometer_noise_m
+        self.odometer_noise_rad = odometer_noise_rad
+        self.odometer_turn_noise_rad = odometer_turn_noise_rad
+        self.range_noise_m = range_noise_m
+        self.bearing_noise_rad = bearing_noise_rad
+        self.exact = (
+            odometer_noise_m == 0 and odometer_noise_rad == 0 and (odometer_turn_noise_rad == 0)
+        )
+        self.reset(Pose(0.0, 0.0, 0.0))
+
+    @classmethod
+    def from_config(cls, config: object) -> PoseEstimator:
+        """An estimator tuned to a world config's odometry and camera noise."""
+        return cls(
+            odometer_noise_m=config.odometer_noise_m,  # type: ignore[attr-defined]
+            odometer_noise_rad=config.odometer_noise_rad,  # type: ignore[attr-defined]
+            odometer_turn_noise_rad=config.odometer_turn_noise_rad,  # type: ignore[attr-defined]
+            range_noise_m=config.range_noise_m,  # type: ignore[attr-defined]
+            bearing_noise_rad=config.bearing_noise_rad,  # type: ignore[attr-defined]
+        )
+
+    # -- state --------------------------------------------------------------------
+
+    def reset(self, odometry: Pose) -> Pose:
+        """Start a new episode: the map frame is the odometry frame, no landmarks."""
+        self._odom = odometry
+        # The estimate is the odometry reading moved by this rigid correction.
+        self._dx = self._dy = self._dth = 0.0
+        self._var_xy = 0.0
+        self._var_th = 0.0
+        self._landmarks: dict[str, DoorLandmark] = {}
+        self._pose = odometry
+        return self._pose
+
+    @property
+    def pose(self) -> Pose:
+        """The current estimate in the map frame."""
+        return self._pose
+
+    @property
+    def variance(self) -> tuple[float, float]:
+        """The estimate's position (m²) and heading (rad²) variance."""
+        return (self._var_xy, self._var_th)
+
+    def landmark(self, door_id: str) -> DoorLandmark | None:
+        """The map entry of a door marker seen before, else ``None``."""
+        return self._landmarks.get(door_id)
+
+    @property
+    def landmarks(self) -> dict[str, DoorLandmark]:
+        """Every door placed so far, by id (a copy)."""
+        return dict(self._landmarks)
+
+    def state(self) -> tuple:
+        """Everything the estimator holds (for copying an episode)."""
+        return (
+            self._odom,
+            self._dx,
+            self._dy,
+            self._dth,
+            self._var_xy,
+            self._var_th,
+            dict(self._landmarks),
+            self._pose,
+        )
+
+    # -- prediction and correction -------------------------------------------------
+
+    def to_map(self, odometry: Pose) -> Pose:
+        """An odometry reading expressed in the map frame with the current correction."""
+        if self.exact:
+            return odometry
+        c, s = math.cos(self._dth), math.sin(self._dth)
+        return Pose(
+            c * odometry.x - s * odometry.y + self._dx,
+            s * odometry.x + c * odometry.y + self._dy,
+            wrap_angle(odometry.theta + self._dth),
+        )
+
+    def predict(self, odometry: Pose) -> Pose:
+        """Move with a new odometry reading; the estimate's variance grows."""
+        prev = self._odom
+        self._odom = odometry
+        dist = math.hypot(odometry.x - prev.x, odometry.y - prev.y)
+        turn = abs(wrap_angle(odometry.theta - prev.theta))
+        self._var_xy += self.odometer_noise_m**2 * dist
+        self._var_th += self.odometer_noise_rad**2 * dist + self.odometer_turn_noise_rad**2 * turn
+        # A heading error also moves the position as the robot drives on.
+        self._var_xy += self._var_th * dist * dist / 3.0
+        self._pose = self.to_map(odometry)
+        return self._pose
+
+    def door_position(self, door: DoorDetection, pose: Pose | None = None) -> tuple[float, float]:
+        """Where a door detection puts the door centre, seen from ``pose`` (default:
+        the current estimate)."""
+        p = self._pose if pose is None else pose
+        a = p.theta + door.bearing
+        return (p.x + door.range * math.cos(a), p.y + door.range * math.sin(a))
+
+    def observe_door(self, door: DoorDetection) -> Pose:
+        """Place a door marker seen for the first time, or correct the estimate with
+        one seen before; returns the estimate."""
+        p = self._pose
+        seen = self.door_position(door)
+        facing = None if door.facing is None else wrap_angle(p.theta + door.facing)
+        mark = self._landmarks.get(door.door_id)
+        if mark is None:
+            self._landmarks[door.door_id] = DoorLandmark(
+                door.door_id,
+                seen,
+                () if facing is None else (facing,),
+                door.width,
+                self._var_xy,
+            )
+            return p
+        if self.exact:
+            self._add_face(mark, facing)
+            return p
+        r_var = self.range_noise_m**2 + (door.range * self.bearing_noise_rad) ** 2
+        x, y, th = p.x, p.y, p.theta
+        # Heading first, from the marker's face (it fixes the wall's direction).
+        face = None if facing is None else _closest(mark.normals, facing)
+        if face is not None and self._var_th > 0:
+            k = self._var_th / (self._var_th + mark.variance / 4.0 + 2 * self.bearing_noise_rad**2)
+            th = wrap_angle(th + k * wrap_angle(face - facing))
+            self._var_th *= 1.0 - k
+            a = th + door.bearing
+            seen = (x + door.range * math.cos(a), y + door.range * math.sin(a))
+        if self._var_xy > 0:
+            k = self._var_xy / (self._var_xy + mark.variance + r_var)
+            x += k * (mark.position[0] - seen[0])
+            y += k * (mark.position[1] - seen[1])
+            self._var_xy *= 1.0 - k
+        self._set_estimate(Pose(x, y, th))
+        self._add_face(mark, facing)
+        return self._pose
+
+    def _add_face(self, mark: DoorLandmark, facing: float | None) -> None:
+        if facing is None or _closest(mark.normals, facing) is not None:
+            return
+        self._landmarks[mark.id] = DoorLandmark(
+            mark.id, mark.position, (*mark.normals, facing), mark.width, mark.variance
+        )
+
+    def _set_estimate(self, pose: Pose) -> None:
+        """Make ``pose`` the estimate for the current odometry reading."""
+        o = self._odom
+        self._dth = wrap_angle(pose.theta - o.theta)
+        c, s = math.cos(self._dth), math.sin(self._dth)
+        self._dx = pose.x - (c * o.x - s * o.y)
+        self._dy = pose.y - (s * o.x + c * o.y)
+        self._pose = Pose(pose.x, pose.y, wrap_angle(pose.theta))
+
+
+def _closest(normals: tuple[float, ...], facing: float) -> float | None:
+    """The stored face within 90 degrees of ``facing`` (the same side), if any."""
+    for n in normals:
+        if abs(wrap_angle(n - facing)) < math.pi / 2:
+            return n
+    return None

@@ -1,0 +1,136 @@
+"""The env's perception: noise presets, beliefs in info, reset never terminal, no step
+after the end."""
+
+from __future__ import annotations
+
+import math
+
+import gymnasium
+import pytest
+
+import wrra  # noqa: F401  (registers the ids)
+from wrra.baselines.agents import OracleAgent
+from wrra.envs.config import NOISE_PRESETS, WorldConfig
+from wrra.envs.house_env import HouseEnv
+from wrra.envs.layout import Door, HouseLayout, HouseObject, Rect, Room, Start
+from wrra.envs.registration import ENV_IDS
+from wrra.errors import ConfigError
+
+NOISE_FIELDS = (
+    "false_detection_rate",
+    "range_noise_m",
+    "bearing_noise_rad",
+    "laser_noise_m",
+    "odometer_noise_m",
+    "odometer_noise_rad",
+    "odometer_turn_noise_rad",
+)
+
+
+def test_presets_are_valid_documented_and_ordered():
+    configs = {name: WorldConfig.preset(name) for name in ("ideal", "realistic", "hard")}
+    assert configs["ideal"] == WorldConfig()
+    for name, fields in NOISE_PRESETS.items():
+        for field, (value, source) in fields.items():
+            assert getattr(configs[name], field) == value
+            assert len(source) > 10, f"{name}.{field} has no source"
+    for field in NOISE_FIELDS:
+        values = [getattr(configs[n], field) for n in ("ideal", "realistic", "hard")]
+        assert values[0] == 0 and values[0] < values[1] < values[2], field
+    p = [configs[n].detection_probability for n in ("ideal", "realistic", "hard")]
+    assert p[0] == 1.0 and p[0] > p[1] > p[2]
+
+
+def test_bad_presets_and_overrides_are_errors():
+    with pytest.raises(ConfigError, match="unknown preset 'noisy'"):
+        WorldConfig.preset("noisy")
+    with pytest.raises(ConfigError, match="unknown field 'range_noise'"):
+        WorldConfig.preset("hard", range_noise=0.1)
+    with pytest.raises(ConfigError, match="detection_probability"):
+        WorldConfig.preset("hard", detection_probability=1.5)
+    assert WorldConfig.preset("hard", range_noise_m=0.2).range_noise_m == 0.2
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+@pytest.mark.parametrize("preset", ["ideal", "realistic", "hard"])
+def test_every_env_id_accepts_a_preset(env_id, preset):
+    env = gymnasium.make(env_id, world_config=WorldConfig.preset(preset)).unwrapped
+    assert env.world_config == WorldConfig.preset(preset)
+    situation, info = env.reset(seed=0)
+    assert info["valid_behaviors"]
+    assert set(info["atom_probabilities"]) >= {str(a) for a in situation.atoms}
+    assert info["place"] in info["places"]
+
+
+def test_default_noise_per_env_id():
+    assert gymnasium.make("wrra/PaperHouse-v0").unwrapped.world_config == WorldConfig()
+    for env_id in ("wrra/House-v0", "wrra/HouseEval-v0"):
+        cfg = gymnasium.make(env_id).unwrapped.world_config
+        assert cfg == WorldConfig.preset("realistic")
+
+
+def start_in_the_kitchen() -> HouseLayout:
+    return HouseLayout(
+        "kitchen-start",
+        (
+            Room("a", "Kitchen", Rect(0, 0, 4, 4)),
+            Room("b", "LivingRoom", Rect(4, 0, 8, 4)),
+            Room("c", "Kitchen", Rect(8, 0, 12, 4)),
+        ),
+        (
+            Door("d1", ("a", "b"), (4.0, 2.0), 0.9),
+            Door("d2", ("b", "c"), (8.0, 2.0), 0.9),
+        ),
+        (
+            HouseObject("oven1", "Oven", "a", (3.3, 2.8, 0.0), (0.6, 0.6)),
+            HouseObject("sofa1", "Sofa", "b", (6.0, 3.3, 0.0), (1.6, 0.6)),
+            HouseObject("oven2", "Oven", "c", (10.0, 3.3, 0.0), (0.6, 0.6)),
+        ),
+        Start("a", (1.5, 2.0, 0.0)),
+        "Kitchen",
+    )
+
+
+def test_reset_is_never_terminal_even_in_a_room_that_looks_like_the_target():
+    env = HouseEnv(layout=start_in_the_kitchen())
+    situation, info = env.reset(seed=0)
+    assert info["believed_room"] == "Kitchen"
+    assert not situation.holds("inTargetRoom")
+    assert situation.holds("uncertainRoom") and info["valid_behaviors"]
+
+
+@pytest.mark.parametrize("preset", ["ideal", "realistic", "hard"])
+def test_reset_is_never_terminal_in_generated_houses(preset):
+    env = gymnasium.make("wrra/HouseEval-v0", world_config=preset).unwrapped
+    for seed in range(25):
+        situation, info = env.reset(seed=seed)
+        assert not situation.holds("inTargetRoom"), (seed, info["layout"])
+        assert info["valid_behaviors"]
+
+
+def test_stepping_after_termination_raises():
+    env = HouseEnv(layout=start_in_the_kitchen())
+    situation, info = env.reset(seed=0)
+    situation, reward, terminated, truncated, info = env.step("exploration()")
+    assert terminated and info["success"] and reward > 0
+    with pytest.raises(RuntimeError, match=r"terminated.*reset"):
+        env.step("exploration()")
+    situation, info = env.reset(seed=1)
+    assert not situation.holds("inTargetRoom")
+
+
+def test_pose_estimate_follows_the_robot_under_realistic_noise():
+    env = gymnasium.make("wrra/HouseEval-v0").unwrapped
+    agent = OracleAgent()
+    situation, info = env.reset(seed=4)
+    worst = 0.0
+    for _ in range(30):
+        situation, _, terminated, truncated, info = env.step(
+            agent(env, situation, info["valid_behaviors"])
+        )
+        est, true = info["pose_estimate"], env.world.pose
+        worst = max(worst, math.hypot(est.x - true.x, est.y - true.y))
+        if terminated or truncated:
+            break
+    assert 0.0 < worst < 0.5
+    assert env.pose_estimator.pose == info["pose_estimate"]

@@ -1,0 +1,247 @@
+"""Placing detections: through a door into the place beyond, inside the laser's extent,
+the pose estimate and its correction at door markers, thresholded beliefs."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from perception_stubs import TableKB, result
+
+from wrra.perception.detections import (
+    DoorDetection,
+    ObjectDetection,
+    Percept,
+    Pose,
+    SensorFrame,
+)
+from wrra.perception.place_inference import most_likely_room
+from wrra.perception.placement import PlaceExtent, crosses_door
+from wrra.perception.pose_estimate import DoorLandmark, PoseEstimator
+from wrra.perception.situation_inference import BELIEF_THRESHOLD, SituationInference
+from wrra.relational.logic import Atom
+
+# Room a = [0, 4] x [0, 4]; door d1 in the wall x = 4 at y = 2, 0.9 m wide; the robot
+# at (2, 2) facing +x.
+ROBOT = Pose(2.0, 2.0, 0.0)
+D1 = DoorDetection("d1", bearing=0.0, range=2.0, facing=math.pi, width=0.9, origin=ROBOT)
+
+
+def seen_at(oid: str, cls: str, x: float, y: float, pose: Pose = ROBOT) -> ObjectDetection:
+    dx, dy = x - pose.x, y - pose.y
+    return ObjectDetection(
+        oid, cls, math.atan2(dy, dx) - pose.theta, math.hypot(dx, dy), origin=pose
+    )
+
+
+def scan_of_room(pose: Pose = ROBOT) -> SensorFrame:
+    """A laser scan of room a's walls (the beams through the door gap read farther)."""
+    angles = np.linspace(-math.pi / 2, math.pi / 2, 45)
+    ranges = []
+    for a in angles:
+        c, s = math.cos(a), math.sin(a)
+        t = min(
+            t
+            for t in (
+                (4 - pose.x) / c if c > 1e-9 else 99,
+                (4 - pose.y) / s if s > 1e-9 else 99,
+                -pose.y / s if s < -1e-9 else 99,
+            )
+            if t > 0
+        )
+        hit_y = pose.y + t * s
+        if c > 1e-9 and abs(hit_y - 2.0) < 0.45 and abs(t * c - (4 - pose.x)) < 1e-6:
+            t = 5.0  # through the gap: nothing within range
+        ranges.append(min(t, 5.0))
+    return SensorFrame(pose, laser=np.array(ranges), laser_angles=angles, laser_range=5.0)
+
+
+def start(frames: list[SensorFrame], target: str = "Kitchen") -> SituationInference:
+    inference = SituationInference(TableKB(), target)
+    last = frames[-1]
+    percept = Percept(last.objects or (), last.doors or (), ROBOT)
+    inference.reset(percept, frames)
+    return inference
+
+
+def test_an_object_seen_through_a_door_lands_in_the_place_beyond():
+    oven = seen_at("oven1", "Oven", 6.0, 2.1)
+    sofa = seen_at("sofa1", "Sofa", 3.0, 3.0)
+    inference = start([scan_of_room(), SensorFrame(ROBOT, (oven, sofa), (D1,))])
+    assert inference.objects() == (("sofa1", "Sofa"),)
+    beyond = inference.map_builder.beyond("d1", "p1")
+    assert beyond == "p2"
+    assert inference.objects("p2") == (("oven1", "Oven"),)
+    places = inference.places()
+    assert places["p2"]["room"] == "Kitchen" and not places["p2"]["visited"]
+    # The glimpse says what is behind d1, not where the robot is.
+    situation = inference.situation
+    assert Atom("targetLikelyBehind", ("d1",)) in situation.atoms
+    assert Atom("inRoom", ("livingroom",)) in situation.atoms
+    p = inference.atom_probabilities[Atom("targetLikelyBehind", ("d1",))]
+    assert p == pytest.approx(places["p2"]["posterior"]["Kitchen"])
+
+
+def test_a_bed_behind_the_door_makes_the_target_unlikely_there():
+    bed = seen_at("bed1", "Bed", 6.0, 2.0)
+    sofa = seen_at("sofa1", "Sofa", 3.0, 3.0)
+    inference = start([SensorFrame(ROBOT, (bed, sofa), (D1,))])
+    assert Atom("targetUnlikelyBehind", ("d1",)) in inference.situation.atoms
+    assert Atom("targetLikelyBehind", ("d1",)) not in inference.situation.atoms
+
+
+def test_an_object_beside_the_door_inside_the_room_stays_here():
+    # Close to the door's wall line but on the robot's side of it.
+    chair = seen_at("oven1", "Oven", 3.7, 2.6)
+    inference = start([SensorFrame(ROBOT, (chair,), (D1,))])
+    assert inference.objects() == (("oven1", "Oven"),)
+    assert inference.map_builder.beyond("d1", "p1") is None
+
+
+def test_an_object_outside_the_lasers_extent_is_left_unplaced():
+    # Seen through a door whose marker was never read: not here, and not guessed.
+    far = seen_at("oven1", "Oven", 2.0, 6.5)
+    inference = start([scan_of_room(), SensorFrame(ROBOT, (far,), ())])
+    assert inference.objects() == ()
+    assert inference.unplaced_objects == {"oven1"}
+
+
+def test_entering_the_glimpsed_place_keeps_its_objects_and_judges_it_from_inside():
+    oven = seen_at("oven1", "Oven", 6.0, 2.1)
+    inference = start([SensorFrame(ROBOT, (oven,), (D1,))])
+    inference.update(Atom("goToNextPlace", ("p2",)), result(crossed="d1"))
+    assert inference.current_place == "p2"
+    assert inference.situation == inference.situation.parse("inUnknownRoom()")
+    inference.update(Atom("exploration"), result(seen=[ObjectDetection("oven1", "Oven", 0, 1)]))
+    assert inference.is_terminal
+
+
+def test_crosses_door_needs_the_gap_and_the_far_side():
+    door = DoorLandmark("d1", (4.0, 2.0), (math.pi,), 0.9, 0.0)
+    assert crosses_door((2.0, 2.0), (6.0, 2.0), door)
+    assert not crosses_door((2.0, 2.0), (6.0, 4.5), door)  # crosses the wall, not the gap
+    assert not crosses_door((2.0, 2.0), (4.05, 2.0), door)  # within the margin
+    # Without a face, the wall is taken as square to the line of sight.
+    faceless = DoorLandmark("d1", (4.0, 2.0), (), 0.9, 0.0)
+    assert crosses_door((2.0, 2.0), (6.0, 2.0), faceless)
+
+
+def test_place_extent_leaves_out_beams_through_known_doors():
+    door = DoorLandmark("d1", (4.0, 2.0), (math.pi,), 0.9, 0.0)
+    ext = PlaceExtent()
+    ranges = np.array([3.0, 2.0])  # along +x: 3 m (through the gap), +y: 2 m
+    ext.add_scan(Pose(2.0, 2.0, 0.0), ranges, np.array([0.0, math.pi / 2]), 5.0, [door])
+    assert ext.box == pytest.approx((2.0, 4.0, 2.0, 4.0))
+
+
+# -- the pose estimate ------------------------------------------------------------
+
+
+def test_without_odometry_noise_the_estimate_is_the_odometry():
+    est = PoseEstimator()
+    est.reset(Pose(1.0, 1.0, 0.0))
+    est.observe_door(DoorDetection("d1", 0.0, 2.0, math.pi, 0.9))
+    odo = Pose(2.5, 1.2, 0.3)
+    assert est.predict(odo) == odo
+    # A door seen elsewhere than mapped changes nothing: there is nothing to correct.
+    assert est.observe_door(DoorDetection("d1", 0.5, 1.0, math.pi, 0.9)) == odo
+
+
+def test_a_door_seen_again_pulls_a_drifted_estimate_back():
+    est = PoseEstimator(odometer_noise_m=0.05, odometer_noise_rad=0.02, bearing_noise_rad=0.01)
+    est.reset(Pose(0.0, 0.0, 0.0))
+    door_xy = (3.0, 0.0)
+    est.observe_door(DoorDetection("d1", 0.0, 3.0, math.pi, 0.9))
+    # The robot drives 4 m out and back; the odometer believes it is 0.4 m off.
+    for k in range(1, 41):
+        est.predict(Pose(-0.1 * k, 0.0, 0.0))
+    for k in range(1, 41):
+        est.predict(Pose(-4.0 + 0.1 * k + 0.01 * k, 0.0, 0.0))
+    true = Pose(0.0, 0.0, 0.0)
+    before = math.hypot(est.pose.x - true.x, est.pose.y - true.y)
+    bearing = math.atan2(door_xy[1] - true.y, door_xy[0] - true.x)
+    est.observe_door(DoorDetection("d1", bearing, math.hypot(*door_xy), math.pi, 0.9))
+    after = math.hypot(est.pose.x - true.x, est.pose.y - true.y)
+    assert before == pytest.approx(0.4, abs=1e-9)
+    assert after < 0.1 * before
+    assert est.variance[0] < 0.05**2
+    # Later odometry keeps the correction.
+    moved = est.predict(Pose(0.5, 0.0, 0.0))
+    assert moved.x == pytest.approx(est.pose.x) and moved.x < 0.5
+
+
+def test_a_door_seen_again_corrects_the_heading_from_its_face():
+    est = PoseEstimator(odometer_turn_noise_rad=0.05, bearing_noise_rad=0.005)
+    est.reset(Pose(0.0, 0.0, 0.0))
+    est.observe_door(DoorDetection("d1", 0.0, 3.0, math.pi, 0.9))
+    # Turning 2 pi in place, the odometer counts 0.1 rad too much.
+    for k in range(1, 21):
+        est.predict(Pose(0.0, 0.0, (2 * math.pi + 0.1) * k / 20))
+    assert est.pose.theta == pytest.approx(0.1)
+    est.observe_door(DoorDetection("d1", 0.0, 3.0, math.pi, 0.9))
+    assert abs(est.pose.theta) < 0.01
+
+
+def test_estimator_rejects_negative_noise():
+    with pytest.raises(ValueError, match="odometer_noise_m"):
+        PoseEstimator(odometer_noise_m=-1.0)
+
+
+# -- thresholded predicates -------------------------------------------------------
+
+
+class PosteriorKB:
+    """A knowledge base whose posterior for one object is given directly."""
+
+    rooms = ("Bedroom", "Kitchen", "LivingRoom")
+
+    def __init__(self, posterior: dict[str, float]) -> None:
+        self.posterior = posterior
+
+    def room_posterior(self, objects, prior="uniform"):
+        return dict(self.posterior)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    weights=st.lists(st.floats(0.0, 1.0), min_size=3, max_size=3).filter(lambda w: sum(w) > 0),
+    target=st.sampled_from(PosteriorKB.rooms),
+    behaved=st.booleans(),
+)
+def test_in_room_and_uncertain_room_never_hold_together(weights, target, behaved):
+    total = sum(weights)
+    posterior = {r: w / total for r, w in zip(PosteriorKB.rooms, weights, strict=True)}
+    inference = SituationInference(PosteriorKB(posterior), target)
+    frame = SensorFrame(ROBOT, (ObjectDetection("x1", "Thing", 0.0, 1.0),), ())
+    situation = inference.reset(Percept(frame.objects, (), ROBOT), [frame])
+    if behaved:
+        situation = inference.update(Atom("exploration"), result())
+    names = {a.predicate for a in situation.atoms}
+    assert not ({"inRoom", "inTargetRoom"} & names and "uncertainRoom" in names)
+    best = max(posterior.values())
+    if best >= BELIEF_THRESHOLD and (behaved or most_likely_room(posterior) != target):
+        assert "inRoom" in names
+    if best < BELIEF_THRESHOLD:
+        assert "uncertainRoom" in names and "inRoom" not in names
+    if not behaved:
+        assert "inTargetRoom" not in names  # never terminal at reset
+    probs = inference.atom_probabilities
+    for atom in situation.atoms:
+        assert 0.0 <= probs[atom] <= 1.0
+
+
+def test_an_object_seen_before_its_door_was_known_moves_beyond_it():
+    # The oven is seen through d1 while d1's marker is out of view; the laser's
+    # extent does not rule it out (no scan yet). Once d1 is seen, it moves.
+    oven = seen_at("oven1", "Oven", 6.0, 2.1)
+    sofa = seen_at("sofa1", "Sofa", 3.0, 3.0)
+    inference = start([SensorFrame(ROBOT, (oven, sofa), ())])
+    assert inference.objects() == (("oven1", "Oven"), ("sofa1", "Sofa"))
+    frames = [SensorFrame(ROBOT, (), (D1,))]
+    inference.update(Atom("findDoor"), result(doors=["d1"]), frames)
+    assert inference.objects() == (("sofa1", "Sofa"),)
+    assert inference.objects("p2") == (("oven1", "Oven"),)
+    assert Atom("targetLikelyBehind", ("d1",)) in inference.situation.atoms
