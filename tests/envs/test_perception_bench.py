@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from wrra.baselines.glimpse_policy import GLIMPSE_RULES, glimpse_policy
+from wrra.baselines.glimpse_policy import glimpse_policy
 from wrra.envs.config import WorldConfig
 from wrra.envs.perception_bench import (
     PerceptionEpisode,
@@ -17,6 +17,7 @@ from wrra.envs.perception_bench import (
     write_report,
 )
 from wrra.relational.logic import Atom, Situation
+from wrra.relational.policy import PaperPolicy
 
 
 def test_noise_levels_interpolate_the_presets():
@@ -26,14 +27,30 @@ def test_noise_levels_interpolate_the_presets():
     half = noise_config(1.5)
     assert half.detection_probability == pytest.approx(0.8)
     assert half.odometer_noise_m == pytest.approx(0.035)
+    beyond = noise_config(4.0)
+    assert beyond.detection_probability == pytest.approx(0.3)
+    assert beyond.range_noise_m == pytest.approx(0.24)
     with pytest.raises(ValueError, match="noise level"):
-        noise_config(2.5)
+        noise_config(4.5)
 
 
 def _episode(level, agent, success, wrong, in_room=4, correct=4):
     return PerceptionEpisode(
-        level, agent, 0, 0, success, wrong, not (success or wrong), False, 5, 10.0,
-        0.5 if success else 0.0, in_room, correct, 1, 5,
+        level,
+        agent,
+        0,
+        0,
+        success,
+        wrong,
+        not (success or wrong),
+        False,
+        5,
+        10.0,
+        0.5 if success else 0.0,
+        in_room,
+        correct,
+        1,
+        5,
     )
 
 
@@ -56,17 +73,37 @@ def test_summary_rates_per_level_and_agent():
 def test_knee_is_where_the_curve_bends_most():
     assert knee([0, 0.5, 1, 1.5, 2], [1.0, 1.0, 0.98, 0.9, 0.5]) == 1.5
     assert knee([0, 1], [1.0, 0.5]) is None
+    assert knee([0, 1, 2], [1.0, 1.0, 1.0]) is None
 
 
-def test_glimpse_rule_prefers_a_door_with_the_target_behind():
+ROOM = "inRoom(bedroom) ∧ nonTargetRoom(bedroom) ∧ seeDoors() ∧ notAllDoorsVisited() ∧ "
+
+
+def test_glimpse_policy_prefers_a_door_with_the_target_behind():
     policy = glimpse_policy()
     s = Situation.parse(
-        "inRoom(bedroom) ∧ nonTargetRoom(bedroom) ∧ seeDoors() ∧ notAllDoorsVisited() ∧ "
-        "seeNonVisitedDoor(d1) ∧ seeNonVisitedDoor(d2) ∧ targetLikelyBehind(d2)"
+        ROOM + "seeNonVisitedDoor(d1) ∧ seeNonVisitedDoor(d2) ∧ targetLikelyBehind(d2)"
     )
     valid = [Atom.parse(b) for b in ("findDoor()", "goToDoor(d1)", "goToDoor(d2)")]
     assert policy.probabilities(s, valid)[Atom.parse("goToDoor(d2)")] == 1.0
-    assert len(GLIMPSE_RULES) == 11
+    # Standing at that door, it passes it.
+    at = Situation.parse(ROOM + "seeNonVisitedDoor(d2) ∧ targetLikelyBehind(d2) ∧ seeNextPlace(p3)")
+    valid = [Atom.parse(b) for b in ("findDoor()", "goToDoor(d2)", "goToNextPlace(p3)")]
+    assert policy.probabilities(at, valid)[Atom.parse("goToNextPlace(p3)")] == 1.0
+
+
+def test_glimpse_policy_mostly_looks_past_doors_to_other_room_types():
+    policy = glimpse_policy(skip=0.8)
+    s = Situation.parse(ROOM + "seeNonVisitedDoor(d1) ∧ targetUnlikelyBehind(d1)")
+    valid = [Atom.parse(b) for b in ("exploration()", "findDoor()", "goToDoor(d1)")]
+    probs = policy.probabilities(s, valid)
+    assert probs[Atom.parse("findDoor()")] == pytest.approx(0.8)
+    assert probs[Atom.parse("goToDoor(d1)")] == pytest.approx(0.2)
+    # Without glimpses it is the paper's policy.
+    plain = Situation.parse(ROOM + "seeNonVisitedDoor(d1)")
+    assert policy.probabilities(plain, valid) == PaperPolicy().probabilities(plain, valid)
+    with pytest.raises(ValueError, match="skip"):
+        glimpse_policy(skip=1.0)
 
 
 def test_a_tiny_sweep_writes_its_table_and_plot(tmp_path):

@@ -122,7 +122,7 @@ def test_entering_the_glimpsed_place_keeps_its_objects_and_judges_it_from_inside
 def test_crosses_door_needs_the_gap_and_the_far_side():
     door = DoorLandmark("d1", (4.0, 2.0), (math.pi,), 0.9, 0.0)
     assert crosses_door((2.0, 2.0), (6.0, 2.0), door)
-    assert not crosses_door((2.0, 2.0), (6.0, 4.5), door)  # crosses the wall, not the gap
+    assert not crosses_door((2.0, 2.0), (6.0, 5.5), door)  # crosses the wall, not the gap
     assert not crosses_door((2.0, 2.0), (4.05, 2.0), door)  # within the margin
     # Without a face, the wall is taken as square to the line of sight.
     faceless = DoorLandmark("d1", (4.0, 2.0), (), 0.9, 0.0)
@@ -133,7 +133,9 @@ def test_place_extent_leaves_out_beams_through_known_doors():
     door = DoorLandmark("d1", (4.0, 2.0), (math.pi,), 0.9, 0.0)
     ext = PlaceExtent()
     ranges = np.array([3.0, 2.0])  # along +x: 3 m (through the gap), +y: 2 m
-    ext.add_scan(Pose(2.0, 2.0, 0.0), ranges, np.array([0.0, math.pi / 2]), 5.0, [door])
+    ext.add_scan(Pose(2.0, 2.0, 0.0), ranges, np.array([0.0, math.pi / 2]), 5.0)
+    assert ext.box == pytest.approx((2.0, 2.0, 5.0, 4.0))
+    ext.set_doors([door])
     assert ext.box == pytest.approx((2.0, 4.0, 2.0, 4.0))
 
 
@@ -245,3 +247,21 @@ def test_an_object_seen_before_its_door_was_known_moves_beyond_it():
     assert inference.objects() == (("sofa1", "Sofa"),)
     assert inference.objects("p2") == (("oven1", "Oven"),)
     assert Atom("targetLikelyBehind", ("d1",)) in inference.situation.atoms
+
+
+def test_place_extent_ends_at_the_walls_not_at_scattered_hits_through_a_gap():
+    rng = np.random.default_rng(0)
+    # Walls of [0, 4] x [0, 4] seen from inside, plus a few hits 1-3 m past x = 4.
+    walls = np.concatenate(
+        [
+            np.stack([np.full(30, 4.0), rng.uniform(0, 4, 30)], axis=1),
+            np.stack([np.full(30, 0.0), rng.uniform(0, 4, 30)], axis=1),
+            np.stack([rng.uniform(0, 4, 30), np.full(30, 0.0)], axis=1),
+            np.stack([rng.uniform(0, 4, 30), np.full(30, 4.0)], axis=1),
+        ]
+    )
+    beyond = np.stack([rng.uniform(5.0, 7.0, 5), rng.uniform(1.8, 2.2, 5)], axis=1)
+    ext = PlaceExtent()
+    ext.add_points(np.concatenate([walls, beyond]), (2.0, 2.0))
+    assert ext.box == pytest.approx((0.0, 0.0, 4.0, 4.0), abs=1e-9)
+    assert ext.contains((3.8, 2.0)) and not ext.contains((5.5, 2.0))

@@ -82,7 +82,7 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
     | ``notAllDoorsVisited()``, ``allDoorsVisited()`` | some / no known door is unvisited |
     | ``seeNextPlace(p)`` | at a door, the robot sees the adjacent place ``p`` through it |
     | ``targetLikelyBehind(d)`` | door ``d`` seen; objects glimpsed through it: target P >= 0.5 |
-    | ``targetUnlikelyBehind(d)`` | door ``d`` seen; objects glimpsed through it: other type P >= 0.5 |
+    | ``targetUnlikelyBehind(d)`` | door ``d`` seen; glimpsed objects: other type P >= 0.5 |
     | ``findDoor()`` | behavior: search the room until the door camera sees a new door |
     | ``goToDoor(d)`` | behavior: drive to the front of door ``d`` |
     | ``goToNextPlace(p)`` | behavior: pass through the door into the adjacent place ``p`` |
@@ -91,9 +91,11 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
     Objects are assigned to places from sensed data only: each detection is placed
     from the pose estimate of its frame and its range and bearing, and lies in the
     place beyond a door when its line of sight crosses that door's gap (see
-    :mod:`wrra.perception.placement`). ``info["atom_probabilities"]`` gives each
+    :mod:`wrra.perception.placement`); with false detections configured, an object
+    counts once seen in two frames. ``info["atom_probabilities"]`` gives each
     atom's probability; ``info["places"]`` every place's belief, glimpsed places
-    included.
+    included; ``info["pose_estimate"]`` the robot's pose estimate (odometry
+    corrected at door markers, :attr:`pose_estimator`).
 
     The thresholds are ``BELIEF_THRESHOLD`` and ``BEHIND_THRESHOLD`` of
     :mod:`wrra.perception.situation_inference`. A start that looks like the target
@@ -304,6 +306,8 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
             OmicsKB.load(),
             target=layout.target,
             pose_estimator=PoseEstimator.from_config(self.world_config),
+            # With false detections, an object counts once seen in two frames.
+            min_sightings=2 if self.world_config.false_detection_rate > 0 else 1,
         )
         log = self._sensor_log()
         percept = self.world.sense()

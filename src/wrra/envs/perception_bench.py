@@ -33,6 +33,7 @@ from wrra.markdown import markdown_table
 __all__ = [
     "AGENTS",
     "LEVELS",
+    "MAX_LEVEL",
     "PerceptionEpisode",
     "knee",
     "noise_config",
@@ -49,20 +50,31 @@ _ANCHORS = ("ideal", "realistic", "hard")
 
 
 def noise_config(level: float) -> WorldConfig:
-    """The world config at noise ``level`` in [0, 2] (0 ideal, 1 realistic, 2 hard).
+    """The world config at noise ``level`` (0 ideal, 1 realistic, 2 hard).
+
+    Between presets every noise field is interpolated linearly; beyond 2 (up to
+    :data:`MAX_LEVEL`) it is extrapolated along the realistic-to-hard line, the
+    detection probability kept at 0.05 or more, to find where perception breaks.
 
     >>> noise_config(1.0) == WorldConfig.preset("realistic")
     True
     >>> noise_config(0.5).range_noise_m
     0.015
+    >>> round(noise_config(3.0).detection_probability, 6)
+    0.5
     """
-    if not 0.0 <= level <= 2.0 or math.isnan(level):
-        raise ValueError(f"noise level must be in [0, 2], got {level!r}")
+    if math.isnan(level) or not 0.0 <= level <= MAX_LEVEL:
+        raise ValueError(f"noise level must be in [0, {MAX_LEVEL:g}], got {level!r}")
     low = min(int(level), 1)
     frac = level - low
     a, b = NOISE_PRESETS[_ANCHORS[low]], NOISE_PRESETS[_ANCHORS[low + 1]]
     values = {f: round((1 - frac) * a[f][0] + frac * b[f][0], 12) for f in a}
+    values["detection_probability"] = max(0.05, values["detection_probability"])
     return WorldConfig(**values)
+
+
+#: The largest noise level: hard's step from realistic taken twice more.
+MAX_LEVEL = 4.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -215,7 +227,8 @@ def summarize(episodes: Sequence[PerceptionEpisode]) -> list[dict[str, Any]]:
 
 def knee(levels: Sequence[float], values: Sequence[float]) -> float | None:
     """The level where a curve bends most: the point farthest from the chord joining
-    its ends (the "Kneedle" rule), ``None`` with fewer than three points."""
+    its ends (the "Kneedle" rule); ``None`` with fewer than three points or a curve
+    that stays within 0.005 of that chord (no knee)."""
     x = np.asarray(levels, dtype=float)
     y = np.asarray(values, dtype=float)
     if len(x) < 3:
@@ -223,6 +236,8 @@ def knee(levels: Sequence[float], values: Sequence[float]) -> float | None:
     dx, dy = x[-1] - x[0], y[-1] - y[0]
     norm = math.hypot(dx, dy) or 1.0
     dist = np.abs(dy * (x - x[0]) - dx * (y - y[0])) / norm
+    if dist.max() < 0.005:
+        return None
     return float(x[int(np.argmax(dist))])
 
 

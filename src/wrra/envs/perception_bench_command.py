@@ -16,10 +16,10 @@ def _level(text: str) -> float:
         value = names[text] if text in names else float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(
-            f"expected a noise level in [0, 2] or ideal / realistic / hard, got {text!r}"
+            f"expected a noise level in [0, 4] or ideal / realistic / hard, got {text!r}"
         ) from None
-    if not 0.0 <= value <= 2.0:
-        raise argparse.ArgumentTypeError(f"expected a noise level in [0, 2], got {text!r}")
+    if not 0.0 <= value <= 4.0:
+        raise argparse.ArgumentTypeError(f"expected a noise level in [0, 4], got {text!r}")
     return value
 
 
@@ -38,7 +38,8 @@ def add_perception_parser(sub: argparse._SubParsersAction) -> None:
         type=_level,
         default=list(LEVELS),
         metavar="L",
-        help="noise levels: 0 ideal .. 1 realistic .. 2 hard (default 0 0.5 1 1.5 2)",
+        help="noise levels: 0 ideal .. 1 realistic .. 2 hard, up to 4 beyond hard "
+        "(default 0 0.5 1 1.5 2)",
     )
     p.add_argument(
         "--agents", nargs="+", choices=AGENTS, default=list(AGENTS), help="agents to run"

@@ -7,11 +7,16 @@ sensed:
 * the doors of the current place, as their markers were seen (centre, the wall's
   direction from the marker's face, the gap width the marker encodes): an object
   whose line of sight crosses a door's wall line inside the gap, and that lies at
-  least ``BEYOND_MARGIN_M`` beyond that line, is in the place beyond the door;
-* the extent of the current place measured by the laser (the box around the
-  scan points that hit something, leaving out beams through a known door): an
-  object well outside it (by ``EXTENT_MARGIN_M``) was seen through a door not yet
-  known and is left unplaced rather than given to the wrong place;
+  least ``BEYOND_MARGIN_M`` beyond that line, is in the place beyond the door. A
+  door's wall line bounds the (rectangular) place, so an object beyond it that was
+  not seen through that door's gap is not in the place either (it is left
+  unplaced). The gap test is generous (``GAP_TOLERANCE_M``): a camera may see a
+  large object by one corner through the gap while its centre lies well aside;
+* the extent of the current place measured by the laser (on each side the
+  outermost wall its scan points show, leaving out beams through a known door;
+  see :class:`PlaceExtent`): an object well outside it (by ``EXTENT_MARGIN_M``)
+  was seen through a door not yet known and is left unplaced rather than given to
+  the wrong place;
 * anything else lies in the current place.
 
 >>> from wrra.perception.pose_estimate import DoorLandmark
@@ -36,8 +41,13 @@ __all__ = [
     "BEYOND_MARGIN_M",
     "EXTENT_MARGIN_M",
     "GAP_TOLERANCE_M",
+    "WALL_BIN_M",
+    "WALL_SHARE",
     "PlaceExtent",
+    "beyond_wall",
+    "classify",
     "crosses_door",
+    "crosses_mask",
     "detection_point",
 ]
 
@@ -45,8 +55,8 @@ __all__ = [
 #: objects stand at least their half depth from a wall; this leaves room for noise.
 BEYOND_MARGIN_M = 0.1
 #: A line of sight may cross the wall line this far outside the gap's encoded width
-#: (range and bearing noise, and the object seen by a footprint corner).
-GAP_TOLERANCE_M = 0.15
+#: (range and bearing noise, and a large object seen by a footprint corner).
+GAP_TOLERANCE_M = 0.8
 #: An object this far outside the laser's extent of the place is not in it.
 EXTENT_MARGIN_M = 0.5
 #: Door gap width assumed when a marker does not encode one (the layouts' widest).
@@ -95,64 +105,158 @@ def crosses_door(
     return abs(-ny * hx + nx * hy) <= half + tolerance
 
 
-def beam_crosses_any(
-    origin: tuple[float, float], point: tuple[float, float], doors: Iterable[DoorLandmark]
+def beyond_wall(
+    origin: tuple[float, float],
+    point: tuple[float, float],
+    door: DoorLandmark,
+    margin: float = BEYOND_MARGIN_M,
 ) -> bool:
-    """True when the segment crosses the gap of one of ``doors`` (no margin)."""
-    return any(crosses_door(origin, point, d, margin=0.0) for d in doors)
+    """True when ``point`` lies at least ``margin`` beyond ``door``'s wall line, on
+    the side away from ``origin``."""
+    cx, cy = door.position
+    nx, ny = _frame(door, origin)
+    return nx * (point[0] - cx) + ny * (point[1] - cy) < -margin
+
+
+def classify(
+    origin: tuple[float, float], point: tuple[float, float], doors: Iterable[DoorLandmark]
+) -> str | None:
+    """Where a detection seen from ``origin`` at ``point`` lies, given the doors of
+    the current place: ``"here"``, the id of the door it was seen through, or
+    ``None`` (beyond a wall of the place, not through a known door)."""
+    outside = False
+    for door in doors:
+        if crosses_door(origin, point, door):
+            return door.id
+        outside = outside or beyond_wall(origin, point, door)
+    return None if outside else "here"
+
+
+def crosses_mask(
+    origins: np.ndarray, points: np.ndarray, door: DoorLandmark, margin: float = 0.0
+) -> np.ndarray:
+    """:func:`crosses_door` for many segments at once (``(N, 2)`` arrays)."""
+    cx, cy = door.position
+    if door.normals:
+        n = np.array([math.cos(door.normals[0]), math.sin(door.normals[0])])
+    else:
+        n = np.array([1.0, 0.0])
+    s0 = (origins - (cx, cy)) @ n
+    s1 = (points - (cx, cy)) @ n
+    flip = s0 < 0
+    s0 = np.where(flip, -s0, s0)
+    s1 = np.where(flip, -s1, s1)
+    ok = (s0 > 0) & (s1 <= -margin)
+    t = np.where(ok, s0 / np.where(ok, s0 - s1, 1.0), 0.0)
+    hit = origins + t[:, None] * (points - origins) - (cx, cy)
+    lateral = np.abs(hit @ np.array([-n[1], n[0]]))
+    half = (door.width if door.width is not None else DEFAULT_GAP_M) / 2.0
+    return ok & (lateral <= half + GAP_TOLERANCE_M)
+
+
+def _walls_box(pts: np.ndarray) -> tuple[float, float, float, float]:
+    """The box between the outermost walls the scan points show on each side.
+
+    A wall is a bin of ``WALL_BIN_M`` along one axis that holds at least
+    ``WALL_SHARE`` of that side's points (at least 4): many beams end on one wall,
+    while the few that pass a door gap not known yet scatter beyond it. Without
+    such a bin the side's bound is the quantile ``1 - WALL_SHARE`` of its points.
+    """
+    lo, hi = [], []
+    for axis in (0, 1):
+        v = pts[:, axis]
+        mid = float(np.median(v))
+        for side, out in ((v[v <= mid], lo), (v[v > mid], hi)):
+            if len(side) == 0:
+                out.append(mid)
+                continue
+            sign = 1.0 if out is hi else -1.0
+            d = sign * (side - mid)  # distance from the middle, >= 0
+            bins = np.floor(d / WALL_BIN_M).astype(int)
+            counts = np.bincount(bins)
+            need = max(4, int(np.ceil(WALL_SHARE * len(side))))
+            walls = np.flatnonzero(counts >= need)
+            if len(walls):
+                edge = d[bins == walls[-1]].max()
+            else:
+                edge = float(np.quantile(d, 1.0 - WALL_SHARE))
+            out.append(mid + sign * float(edge))
+    return (lo[0], lo[1], hi[0], hi[1])
+
+
+#: Bin width and share of a side's scan points that make a wall (see PlaceExtent).
+WALL_BIN_M = 0.2
+WALL_SHARE = 0.15
 
 
 class PlaceExtent:
-    """The box around the laser points that hit something in one place.
+    """The laser's measure of one place: on each side, the outermost wall its scan
+    points show, leaving out beams through the place's known doors (the few beams
+    through a door gap not known yet reach past the walls, scattered).
 
     >>> ext = PlaceExtent()
-    >>> ext.add_points(np.array([[0.0, 0.0], [4.0, 3.0]]))
+    >>> ext.add_points(np.array([[0.0, 0.0], [4.0, 3.0]] * 4))
     >>> ext.contains((4.3, 1.0)), ext.contains((5.0, 1.0))
     (True, False)
     """
 
     def __init__(self) -> None:
-        self.box: tuple[float, float, float, float] | None = None
+        self._origins: list[np.ndarray] = []
+        self._points: list[np.ndarray] = []
+        self._box: tuple[float, float, float, float] | None = None
+        self._doors: tuple[DoorLandmark, ...] = ()
+        self._dirty = False
 
-    def add_points(self, points: np.ndarray) -> None:
-        """Grow the box to hold ``points`` (an ``(N, 2)`` array)."""
+    def add_points(self, points: np.ndarray, origin: tuple[float, float] | None = None) -> None:
+        """Add hit points (an ``(N, 2)`` array) seen from ``origin``."""
         if len(points) == 0:
             return
-        lo = points.min(axis=0)
-        hi = points.max(axis=0)
-        if self.box is not None:
-            lo = np.minimum(lo, self.box[:2])
-            hi = np.maximum(hi, self.box[2:])
-        self.box = (float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1]))
+        o = points if origin is None else np.broadcast_to(np.asarray(origin, float), points.shape)
+        self._origins.append(np.array(o, dtype=float))
+        self._points.append(np.array(points, dtype=float))
+        self._dirty = True
 
     def add_scan(
-        self,
-        pose: Pose,
-        ranges: np.ndarray,
-        angles: np.ndarray,
-        max_range: float,
-        doors: Iterable[DoorLandmark],
+        self, pose: Pose, ranges: np.ndarray, angles: np.ndarray, max_range: float
     ) -> None:
-        """Add a scan's hit points, leaving out beams through one of ``doors``."""
+        """Add a scan's hit points (beams that read less than ``max_range``)."""
         hit = ranges < max_range - 1e-6
         if not hit.any():
             return
         a = pose.theta + angles[hit]
         r = ranges[hit]
         pts = np.stack([pose.x + r * np.cos(a), pose.y + r * np.sin(a)], axis=1)
+        self.add_points(pts, (pose.x, pose.y))
+
+    def set_doors(self, doors: Iterable[DoorLandmark]) -> None:
+        """The place's known doors: beams through their gaps do not count."""
         doors = tuple(doors)
-        if doors:
-            o = (pose.x, pose.y)
-            keep = [
-                not beam_crosses_any(o, (float(px), float(py)), doors) for px, py in pts.tolist()
-            ]
-            pts = pts[np.array(keep, dtype=bool)]
-        self.add_points(pts)
+        if doors != self._doors:
+            self._doors = doors
+            self._dirty = True
+
+    @property
+    def box(self) -> tuple[float, float, float, float] | None:
+        """``(x0, y0, x1, y1)``, or ``None`` before any scan."""
+        if self._dirty:
+            self._dirty = False
+            self._box = None
+            if self._points:
+                pts = np.concatenate(self._points)
+                origins = np.concatenate(self._origins)
+                keep = np.ones(len(pts), dtype=bool)
+                for door in self._doors:
+                    keep &= ~crosses_mask(origins, pts, door)
+                pts = pts[keep]
+                if len(pts):
+                    self._box = _walls_box(pts)
+        return self._box
 
     def contains(self, point: tuple[float, float], margin: float = EXTENT_MARGIN_M) -> bool:
         """True when ``point`` is inside the box grown by ``margin`` (or no scan yet)."""
-        if self.box is None:
+        box = self.box
+        if box is None:
             return True
-        x0, y0, x1, y1 = self.box
+        x0, y0, x1, y1 = box
         x, y = point
         return x0 - margin <= x <= x1 + margin and y0 - margin <= y <= y1 + margin

@@ -406,6 +406,16 @@ class MapBuilder:
             self._glimpsed.discard(object_id)
         self._changed(place)
 
+    def remove_object(self, object_id: str) -> None:
+        """Take an object out of its place (it was found to lie elsewhere)."""
+        held = self._object_places.get(object_id)
+        if not held:
+            raise PerceptionError(f"unknown object {object_id!r}")
+        old = held.pop()
+        del self._objects[old][object_id]
+        self._changed(old)
+        self._glimpsed.discard(object_id)
+
     def is_glimpsed(self, object_id: str) -> bool:
         """True for an object only seen through a door so far."""
         return object_id in self._glimpsed

@@ -78,7 +78,7 @@ from wrra.perception.detections import (
     SensorFrame,
 )
 from wrra.perception.place_inference import PlaceBelief, PlaceInference, RoomKB
-from wrra.perception.placement import PlaceExtent, crosses_door, detection_point
+from wrra.perception.placement import PlaceExtent, classify, detection_point
 from wrra.perception.pose_estimate import PoseEstimator
 from wrra.perception.semantic_map import MapBuilder, PerceptionError, SemanticMap
 from wrra.relational.logic import Atom, Situation
@@ -129,6 +129,10 @@ class SituationInference:
             (corrected at door markers); exact dead reckoning when ``None``.
         belief_threshold: See :data:`BELIEF_THRESHOLD`.
         behind_threshold: See :data:`BEHIND_THRESHOLD`.
+        min_sightings: Frames an object must be seen in before it is placed: 2
+            filters cameras' false detections (each is a single frame), 1 trusts
+            every detection (right for noise-free cameras, and for hand-made
+            records without a frame log, whose objects are seen once).
 
     Raises:
         UnknownConceptError: ``target`` is not one of ``kb.rooms``.
@@ -143,6 +147,7 @@ class SituationInference:
         pose_estimator: PoseEstimator | None = None,
         belief_threshold: float = BELIEF_THRESHOLD,
         behind_threshold: float = BEHIND_THRESHOLD,
+        min_sightings: int = 1,
     ) -> None:
         rooms = tuple(kb.rooms)
         if target not in rooms:
@@ -156,6 +161,9 @@ class SituationInference:
         ):
             if not 0.0 <= value <= 1.0:
                 raise ValueError(f"SituationInference: {name} must be in [0, 1], got {value!r}")
+        if int(min_sightings) < 1:
+            raise ValueError(f"SituationInference: min_sightings must be >= 1, got {min_sightings}")
+        self.min_sightings = int(min_sightings)
         self.kb = kb
         self.target = target
         self.belief_threshold = float(belief_threshold)
@@ -178,6 +186,8 @@ class SituationInference:
         # Where each object was seen from, per place: (origin, point) of the first
         # sighting there, to re-place it when a door of that place becomes known.
         self._sightings: dict[tuple[str, str], tuple[tuple, tuple, ObjectDetection]] = {}
+        self._frames_seen: dict[str, int] = {}  # object id -> frames it was seen in
+        self._waiting: dict[str, list[tuple[ObjectDetection, Pose, str]]] = {}
         self._behaviors = 0
 
     # -- episode ------------------------------------------------------------------
@@ -197,6 +207,8 @@ class SituationInference:
         self._extents = {}
         self._unplaced = set()
         self._sightings = {}
+        self._frames_seen = {}
+        self._waiting = {}
         self._behaviors = 0
         self.estimator.reset(frames[0].origin if frames[0].origin is not None else percept.pose)
         self._place = self._map.new_place()
@@ -274,6 +286,7 @@ class SituationInference:
         est = self.estimator
         pending = crossed
         side = self._door_side(crossed) if crossed is not None else None
+        sightings: list[tuple[ObjectDetection, Pose, str]] = []
         for frame in frames:
             pose = est.predict(frame.origin) if frame.origin is not None else est.pose
             if pending is not None:
@@ -296,12 +309,22 @@ class SituationInference:
                     np.asarray(frame.laser, dtype=float),
                     np.asarray(frame.laser_angles, dtype=float),
                     frame.laser_range,
-                    self._door_marks(place),
                 )
-            for detection in frame.objects or ():
-                self._place_object(detection, pose)
+            for d in frame.objects or ():
+                sightings.append((d, pose, place))
+                self._frames_seen[d.object_id] = self._frames_seen.get(d.object_id, 0) + 1
         if pending is not None:
             self._cross(pending)
+        # Place the objects once the behavior's doors and scans are all in, and only
+        # objects seen often enough (a false detection is a single frame).
+        for detection, pose, place in sightings:
+            oid = detection.object_id
+            if self._frames_seen[oid] < self.min_sightings:
+                self._waiting.setdefault(oid, []).append((detection, pose, place))
+                continue
+            for early in self._waiting.pop(oid, ()):
+                self._place_object(*early)
+            self._place_object(detection, pose, place)
         self._replace_objects()
 
     def _replace_objects(self) -> None:
@@ -317,16 +340,21 @@ class SituationInference:
                 continue
             if held is not None and m.is_glimpsed(oid):
                 continue
-            from_here = [s for s in seen if s[0] == held] if held is not None else seen
+            first = held if held is not None else seen[0][0]
+            from_here = [s for s in seen if s[0] == first]
             if not from_here:
                 continue
             place = from_here[0][0]
-            target = None
-            for mark in self._door_marks(place):
-                if all(crosses_door(o, q, mark) for _, o, q, _ in from_here):
-                    target = mark.id
-                    break
+            marks = self._door_marks(place)
+            verdicts = {classify(o, q, marks) for _, o, q, _ in from_here}
+            if len(verdicts) != 1 or "here" in verdicts:
+                continue
+            (target,) = verdicts
             if target is None:
+                # Every sighting lies beyond a wall of the place: not in it.
+                if held is not None:
+                    m.remove_object(oid)
+                    self._unplaced.add(oid)
                 continue
             beyond = m.beyond(target, place)
             if beyond is None:
@@ -369,22 +397,24 @@ class SituationInference:
         marks = (est.landmark(d) for d in sorted(m.doors_of(place)))
         return [mark for mark in marks if mark is not None]
 
-    def _place_object(self, detection: ObjectDetection, pose: Pose) -> None:
+    def _place_object(self, detection: ObjectDetection, pose: Pose, place: str) -> None:
         m = self._require_map()
-        place = self._place
         point = detection_point(pose, detection.bearing, detection.range)
         origin = (pose.x, pose.y)
-        for mark in self._door_marks(place):
-            if crosses_door(origin, point, mark):
-                beyond = m.beyond(mark.id, place)
-                if beyond is None:
-                    beyond = m.new_place()
-                    m.link(mark.id, place, beyond)
-                m.add_object(beyond, detection, glimpse=True)
-                return
         self._sightings.setdefault((detection.object_id, place), (origin, point, detection))
-        if not self._extent(place).contains(point):
-            # Seen through a door not known yet: better unplaced than misplaced.
+        where = classify(origin, point, self._door_marks(place))
+        if where is not None and where != "here":
+            beyond = m.beyond(where, place)
+            if beyond is None:
+                beyond = m.new_place()
+                m.link(where, place, beyond)
+            m.add_object(beyond, detection, glimpse=True)
+            return
+        extent = self._extent(place)
+        extent.set_doors(self._door_marks(place))
+        if where is None or not extent.contains(point):
+            # Beyond a wall of this place, seen through a door not known yet:
+            # better unplaced than misplaced.
             if m.place_of(detection.object_id) is None:
                 self._unplaced.add(detection.object_id)
             return
