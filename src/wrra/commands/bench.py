@@ -18,6 +18,7 @@ from wrra.bench.runner import BACKENDS
 from wrra.bench.transfer import run_transfer_benchmark
 from wrra.commands._checks import check_output_dir, non_negative_int, positive_int
 from wrra.envs.bench import run_world_benchmark
+from wrra.envs.perception_bench_command import add_perception_parser, run_perception_command
 from wrra.envs.presets import load_layout
 from wrra.envs.solvability import format_report, run_solvability
 from wrra.errors import CommandError, ConfigError, LayoutError, WrraError
@@ -152,6 +153,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     sol.add_argument("--houses", type=positive_int, default=100, help="houses (default 100)")
     sol.add_argument("--start", type=non_negative_int, default=0, help="first house's seed")
     sol.add_argument("--max-behaviors", type=positive_int, default=60)
+    add_perception_parser(sub)
     sarsa = sub.add_parser("sarsa", help="SARSA step cost against a plain reference")
     sarsa.add_argument("--steps", type=positive_int, default=20000)
 
@@ -224,6 +226,8 @@ def run(args: argparse.Namespace) -> int:
             raise CommandError(str(exc)) from exc
         print(format_report(report))
         return 0
+    if name == "perception":
+        return run_perception_command(args)
     cost = sarsa_step_cost(args.steps)
     print(_table([{"measure": k, "value": v} for k, v in cost.items()]))
     return 0

@@ -18,7 +18,7 @@ import numpy as np
 from wrra.envs.config import WorldConfig
 from wrra.perception.detections import DoorDetection, ObjectDetection, Percept, Pose
 
-__all__ = ["OdometerPose", "PoseSource", "Robot"]
+__all__ = ["EstimatedPose", "MapCorrection", "OdometerPose", "PoseSource", "Robot"]
 
 #: Where the robot believes it is now: called once per control tick by the behaviors.
 PoseSource = Callable[[], Pose]
@@ -85,6 +85,14 @@ class Robot(Protocol):
         ...
 
 
+class MapCorrection(Protocol):
+    """What :class:`EstimatedPose` needs of a pose estimate."""
+
+    def to_map(self, odometry: Pose) -> Pose:
+        """``odometry`` in the map frame."""
+        ...
+
+
 class OdometerPose:
     """The pose source that trusts the odometer: exact when odometry is noise-free.
 
@@ -105,3 +113,32 @@ class OdometerPose:
 
     def __setstate__(self, state: Robot) -> None:
         self.robot = state
+
+
+class EstimatedPose:
+    """The pose source that reads the odometer through a pose estimate's correction.
+
+    ``estimate.to_map(odometry)`` maps an odometry reading into the map frame with the
+    correction the last door-marker sighting gave (the identity while nothing corrected
+    it), so the behaviors steer by the same pose perception places detections with.
+
+    Args:
+        robot: The robot whose odometer is read.
+        estimate: Anything with ``to_map(Pose) -> Pose``, e.g.
+            :class:`wrra.perception.PoseEstimator`.
+    """
+
+    __slots__ = ("estimate", "robot")
+
+    def __init__(self, robot: Robot, estimate: MapCorrection) -> None:
+        self.robot = robot
+        self.estimate = estimate
+
+    def __call__(self) -> Pose:
+        return self.estimate.to_map(self.robot.odometer)
+
+    def __getstate__(self) -> tuple[Robot, MapCorrection]:
+        return self.robot, self.estimate
+
+    def __setstate__(self, state: tuple[Robot, MapCorrection]) -> None:
+        self.robot, self.estimate = state

@@ -34,7 +34,11 @@ __all__ = [
 
 #: The situation predicates, in the paper's order (situations print in it).
 PREDICATES: tuple[Symbol, ...] = (
-    Symbol("inRoom", ("room",), "``room`` is the most likely room type of the current place"),
+    Symbol(
+        "inRoom",
+        ("room",),
+        "``room`` is the most likely room type of the current place, at posterior >= 0.5",
+    ),
     Symbol("inTargetRoom", (), "the current place is inferred to be of the target type"),
     Symbol("nonTargetRoom", ("room",), "the robot is in ``room`` and it is not the target type"),
     Symbol("inUnknownRoom", (), "no object has been seen in the current place yet"),
@@ -46,6 +50,18 @@ PREDICATES: tuple[Symbol, ...] = (
     Symbol("seeVisitedDoor", ("door",), "``door`` is seen and has been passed through"),
     Symbol(
         "seeNextPlace", ("place",), "at a door, the robot sees the adjacent ``place`` through it"
+    ),
+    # Probabilistic predicates: perception's thresholds on the place posteriors.
+    Symbol("uncertainRoom", (), "the current place has objects, but no room type reaches 0.5"),
+    Symbol(
+        "targetLikelyBehind",
+        ("door",),
+        "``door`` is seen; the objects glimpsed through it give the target P >= 0.5",
+    ),
+    Symbol(
+        "targetUnlikelyBehind",
+        ("door",),
+        "``door`` is seen; the objects glimpsed through it give another type P >= 0.5",
     ),
 )
 
