@@ -69,9 +69,10 @@ def test_default_noise_per_env_id():
         assert cfg == WorldConfig.preset("realistic")
 
 
-def start_in_the_kitchen() -> HouseLayout:
+def start_beside_an_oven() -> HouseLayout:
+    """A valid house whose start room, a living room, holds only an oven in view."""
     return HouseLayout(
-        "kitchen-start",
+        "oven-start",
         (
             Room("a", "Kitchen", Rect(0, 0, 4, 4)),
             Room("b", "LivingRoom", Rect(4, 0, 8, 4)),
@@ -82,17 +83,17 @@ def start_in_the_kitchen() -> HouseLayout:
             Door("d2", ("b", "c"), (8.0, 2.0), 0.9),
         ),
         (
-            HouseObject("oven1", "Oven", "a", (3.3, 2.8, 0.0), (0.6, 0.6)),
-            HouseObject("sofa1", "Sofa", "b", (6.0, 3.3, 0.0), (1.6, 0.6)),
+            HouseObject("oven0", "Oven", "a", (1.0, 0.5, 0.0), (0.6, 0.6)),
+            HouseObject("oven1", "Oven", "b", (6.0, 0.5, 0.0), (0.6, 0.6)),
             HouseObject("oven2", "Oven", "c", (10.0, 3.3, 0.0), (0.6, 0.6)),
         ),
-        Start("a", (1.5, 2.0, 0.0)),
+        Start("b", (6.0, 2.5, -math.pi / 2)),
         "Kitchen",
     )
 
 
 def test_reset_is_never_terminal_even_in_a_room_that_looks_like_the_target():
-    env = HouseEnv(layout=start_in_the_kitchen())
+    env = HouseEnv(layout=start_beside_an_oven())
     situation, info = env.reset(seed=0)
     assert info["believed_room"] == "Kitchen"
     assert not situation.holds("inTargetRoom")
@@ -109,9 +110,13 @@ def test_reset_is_never_terminal_in_generated_houses(preset):
 
 
 def test_stepping_after_termination_raises():
-    env = HouseEnv(layout=start_in_the_kitchen())
+    env = gymnasium.make("wrra/PaperHouse-v0").unwrapped
+    agent = OracleAgent()
     situation, info = env.reset(seed=0)
-    situation, reward, terminated, truncated, info = env.step("exploration()")
+    terminated = truncated = False
+    while not (terminated or truncated):
+        behavior = agent(env, situation, tuple(info["valid_behaviors"]))
+        situation, reward, terminated, truncated, info = env.step(behavior)
     assert terminated and info["success"] and reward > 0
     with pytest.raises(RuntimeError, match=r"terminated.*reset"):
         env.step("exploration()")

@@ -129,7 +129,8 @@ def test_exploring_the_long_hallway_sees_both_ends():
     world = World(hallway_house())
     result = Controller(world).explore()
     assert result.succeeded
-    assert {o.object_id for o in result.objects_seen} == {"plant1", "plant2", "rack1"}
+    # Both ends of the hall; the sofa beyond the door may be glimpsed as well.
+    assert {"plant1", "plant2", "rack1"} <= {o.object_id for o in result.objects_seen}
 
 
 def test_the_oracle_solves_generated_houses_with_noisy_cameras_and_laser():

@@ -226,8 +226,10 @@ def test_in_room_and_uncertain_room_never_hold_together(weights, target, behaved
     best = max(posterior.values())
     if best >= BELIEF_THRESHOLD and (behaved or most_likely_room(posterior) != target):
         assert "inRoom" in names
-    if best < BELIEF_THRESHOLD:
+    if best < BELIEF_THRESHOLD and not behaved:
         assert "uncertainRoom" in names and "inRoom" not in names
+    if behaved:  # explored: nothing more to see here, so the most likely room is taken
+        assert "uncertainRoom" not in names and "inRoom" in names
     if not behaved:
         assert "inTargetRoom" not in names  # never terminal at reset
     probs = inference.atom_probabilities

@@ -29,7 +29,8 @@ Vocabulary, for the current place ``P``:
   ``inTargetRoom()`` and nothing else (the paper's situation 5, terminal);
   otherwise ``nonTargetRoom(r)`` plus the door atoms. Below the threshold,
   ``uncertainRoom()`` plus the door atoms, so the robot looks further instead of
-  committing. At reset the situation is never terminal: a start that looks like
+  committing; once ``P`` has been explored (no more to look at), the most likely
+  room is taken whatever its posterior. At reset the situation is never terminal: a start that looks like
   the target says ``uncertainRoom()`` until a behavior has been run.
 * Door atoms: ``seeDoors()`` if the door camera sees a door now, else
   ``seeNoDoors()``; ``seeNonVisitedDoor(d)`` / ``seeVisitedDoor(d)`` for each door
@@ -467,7 +468,14 @@ class SituationInference:
             for room_class, p in belief.posterior:
                 probs[_atom("inRoom", constant_name(room_class))] = p
             room = constant_name(belief.room)
-            confident = belief.probability(belief.room) >= self.belief_threshold
+            # Once the place has been explored there is no more evidence to gather
+            # in it, so the most likely room is taken even below the threshold;
+            # otherwise a room holding one weak clue (a lone sofa) would never be
+            # recognised.
+            confident = (
+                belief.probability(belief.room) >= self.belief_threshold
+                or m.is_explored(place)
+            )
             is_target = room == self._target_constant
             if confident and is_target and self._behaviors == 0:
                 confident = False  # never terminal at reset: look before committing

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from wrra.bench.perception import AGENTS, LEVELS, run_perception_benchmark, write_report
 from wrra.commands._checks import check_output_dir, positive_int
 from wrra.errors import CommandError
 
@@ -25,7 +26,6 @@ def _level(text: str) -> float:
 
 def add_perception_parser(sub: argparse._SubParsersAction) -> None:
     """Register ``perception`` under ``wrra bench``."""
-    from wrra.envs.perception_bench import AGENTS, LEVELS
 
     p = sub.add_parser(
         "perception", help="place inference and success over a noise sweep (eval houses)"
@@ -49,7 +49,6 @@ def add_perception_parser(sub: argparse._SubParsersAction) -> None:
 
 def run_perception_command(args: argparse.Namespace) -> int:
     """Run the sweep and write ``perception.md``, ``perception.json``, ``perception.png``."""
-    from wrra.envs.perception_bench import run_perception_benchmark, write_report
 
     out = check_output_dir(args.out)
     episodes = run_perception_benchmark(

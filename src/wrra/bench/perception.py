@@ -17,6 +17,8 @@ agent (the oracle, the paper's policy, the paper's policy with the
 
 from __future__ import annotations
 
+import io
+import json
 import math
 import traceback
 from collections.abc import Sequence
@@ -26,9 +28,15 @@ from typing import Any
 
 import numpy as np
 
+from wrra.baselines.agents import OracleAgent, PolicyAgent, oracle_path_length
+from wrra.bench.metrics import spl
 from wrra.envs.config import NOISE_PRESETS, WorldConfig
-from wrra.files import atomic_write_text
+from wrra.envs.house_env import HouseEnv
+from wrra.files import atomic_write_bytes, atomic_write_text
+from wrra.kb import constant_name
 from wrra.markdown import markdown_table
+from wrra.navigation.glimpse_policy import glimpse_policy
+from wrra.navigation.paper_policy import PaperPolicy
 
 __all__ = [
     "AGENTS",
@@ -100,9 +108,6 @@ class PerceptionEpisode:
 
 
 def _agent(name: str, seed: int) -> Any:
-    from wrra.baselines.agents import OracleAgent, PolicyAgent
-    from wrra.baselines.glimpse_policy import glimpse_policy
-    from wrra.relational.policy import PaperPolicy
 
     if name == "oracle":
         return OracleAgent()
@@ -114,10 +119,6 @@ def _agent(name: str, seed: int) -> Any:
 
 
 def _episode(level: float, agent_name: str, house: int, seed: int, max_behaviors: int):
-    from wrra.baselines.agents import oracle_path_length
-    from wrra.bench.metrics import spl
-    from wrra.envs.house_env import HouseEnv
-    from wrra.kb import constant_name
 
     env = HouseEnv(family="eval", max_behaviors=max_behaviors, world_config=noise_config(level))
     agent = _agent(agent_name, seed)
@@ -250,7 +251,6 @@ def write_report(
 ) -> tuple[Path, Path, Path]:
     """Write ``perception.md`` (table and knees), ``perception.json`` (every
     episode) and ``perception.png`` (accuracy and success against the level)."""
-    import json
 
     out = Path(out_dir)
     rows = summarize(episodes)
@@ -277,8 +277,6 @@ def _plot(rows: list[dict[str, Any]], path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from wrra.files import atomic_write_bytes
-
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.6))
     for agent in dict.fromkeys(r["agent"] for r in rows):
         mine = sorted((r for r in rows if r["agent"] == agent), key=lambda r: r["level"])
@@ -294,7 +292,6 @@ def _plot(rows: list[dict[str, Any]], path: Path) -> None:
         ax.grid(alpha=0.3)
     axes[0].legend(loc="lower left")
     fig.tight_layout()
-    import io
 
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110)

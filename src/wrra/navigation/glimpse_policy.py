@@ -14,7 +14,7 @@ second:
    taking one anyway bounds how long the robot keeps looking in a room whose
    doors all lead elsewhere. On the ``eval`` houses skipping did not pay (a door to
    a hallway often reads "not the target" yet leads to it), hence the default;
-3. otherwise the paper's rules (:data:`~wrra.relational.policy.PAPER_RULES`).
+3. otherwise the paper's rules (:data:`~wrra.navigation.paper_policy.PAPER_RULES`).
 """
 
 from __future__ import annotations
@@ -23,9 +23,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from wrra.navigation.paper_policy import PaperPolicy
+from wrra.navigation.vocabulary import FIND_DOOR
 from wrra.relational.logic import Atom, Situation
-from wrra.relational.policy import PaperPolicy
-from wrra.relational.vocabulary import FIND_DOOR
 
 __all__ = ["GlimpsePolicy", "glimpse_policy"]
 

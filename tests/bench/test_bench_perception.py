@@ -6,9 +6,7 @@ import json
 
 import pytest
 
-from wrra.baselines.glimpse_policy import glimpse_policy
-from wrra.envs.config import WorldConfig
-from wrra.envs.perception_bench import (
+from wrra.bench.perception import (
     PerceptionEpisode,
     knee,
     noise_config,
@@ -16,8 +14,10 @@ from wrra.envs.perception_bench import (
     summarize,
     write_report,
 )
+from wrra.envs.config import WorldConfig
+from wrra.navigation.glimpse_policy import glimpse_policy
+from wrra.navigation.paper_policy import PaperPolicy
 from wrra.relational.logic import Atom, Situation
-from wrra.relational.policy import PaperPolicy
 
 
 def test_noise_levels_interpolate_the_presets():
