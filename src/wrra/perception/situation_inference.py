@@ -30,8 +30,9 @@ Vocabulary, for the current place ``P``:
   otherwise ``nonTargetRoom(r)`` plus the door atoms. Below the threshold,
   ``uncertainRoom()`` plus the door atoms, so the robot looks further instead of
   committing; once ``P`` has been explored (no more to look at), the most likely
-  room is taken whatever its posterior. At reset the situation is never terminal: a start that looks like
-  the target says ``uncertainRoom()`` until a behavior has been run.
+  room is taken whatever its posterior. At reset the situation is never terminal: a
+  start that looks like the target says ``uncertainRoom()`` until a behavior has been
+  run.
 * Door atoms: ``seeDoors()`` if the door camera sees a door now, else
   ``seeNoDoors()``; ``seeNonVisitedDoor(d)`` / ``seeVisitedDoor(d)`` for each door
   ``d`` seen now; ``allDoorsVisited()`` if ``P``'s doors have been surveyed (an
@@ -472,9 +473,8 @@ class SituationInference:
             # in it, so the most likely room is taken even below the threshold;
             # otherwise a room holding one weak clue (a lone sofa) would never be
             # recognised.
-            confident = (
-                belief.probability(belief.room) >= self.belief_threshold
-                or m.is_explored(place)
+            confident = belief.probability(belief.room) >= self.belief_threshold or m.is_explored(
+                place
             )
             is_target = room == self._target_constant
             if confident and is_target and self._behaviors == 0:
