@@ -84,9 +84,10 @@ def test_random_walk_matches_ground_truth(house, data) -> None:
         believed = expected_room(classes)
         assert inference.believed_room == believed
         atoms = situation.atoms
-        # inRoom only at the belief threshold, and never terminal at reset.
+        # inRoom at the belief threshold, or below it once the room has been explored
+        # (nothing more to see there); never terminal at reset.
         confident = believed is not None and (
-            expected_confidence(classes, believed) >= BELIEF_THRESHOLD - 1e-12
+            expected_confidence(classes, believed) >= BELIEF_THRESHOLD - 1e-12 or room in explored
         )
         if believed == target and step == 0:
             confident = False

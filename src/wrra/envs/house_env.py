@@ -12,9 +12,12 @@ from typing import Any
 import gymnasium
 import numpy as np
 
+from wrra.envs.config import WorldConfig
+from wrra.envs.generator import FAMILIES, generate_layout
 from wrra.envs.hlc import Controller
 from wrra.envs.layout import HouseLayout
 from wrra.envs.oracle import oracle_route
+from wrra.envs.presets import load_layout
 from wrra.envs.robot import EstimatedPose
 from wrra.envs.world import World
 from wrra.errors import ConfigError
@@ -229,15 +232,11 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
         rewards: Rewards | None = None,
         render_mode: str | None = None,
     ) -> None:
-        from wrra.envs.config import WorldConfig
 
         if (layout is None) == (family is None):
             raise ValueError("HouseEnv: give exactly one of layout= and family=")
-        if family is not None:
-            from wrra.envs.generator import FAMILIES
-
-            if family not in FAMILIES:
-                raise ValueError(f"HouseEnv: family={family!r}; expected one of {FAMILIES}")
+        if family is not None and family not in FAMILIES:
+            raise ValueError(f"HouseEnv: family={family!r}; expected one of {FAMILIES}")
         _check_arguments(family, houses, max_behaviors, rewards)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
@@ -279,7 +278,6 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
     # ------------------------------------------------------------------ helpers
     @staticmethod
     def _load_layout(spec: str | Path | HouseLayout) -> HouseLayout:
-        from wrra.envs.presets import load_layout
 
         return load_layout(spec)
 
@@ -288,7 +286,6 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
             return self._load_layout(options["layout"])
         if self._fixed_layout is not None:
             return self._fixed_layout
-        from wrra.envs.generator import generate_layout
 
         if "house" in options:
             house = int(options["house"])

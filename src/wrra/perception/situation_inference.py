@@ -72,6 +72,7 @@ from functools import lru_cache
 import numpy as np
 
 from wrra.errors import UnknownConceptError
+from wrra.kb.names import constant_name
 from wrra.perception.detections import (
     BehaviorResult,
     ObjectDetection,
@@ -84,11 +85,6 @@ from wrra.perception.placement import PlaceExtent, classify, detection_point
 from wrra.perception.pose_estimate import PoseEstimator
 from wrra.perception.semantic_map import MapBuilder, PerceptionError, SemanticMap
 from wrra.relational.logic import Atom, Situation
-
-try:
-    from wrra.kb import constant_name
-except ImportError:  # a knowledge-base package that does not re-export it
-    from wrra.kb.names import constant_name
 
 __all__ = ["BEHIND_THRESHOLD", "BELIEF_THRESHOLD", "SituationInference"]
 
