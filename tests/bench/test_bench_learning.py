@@ -2,10 +2,20 @@
 
 from __future__ import annotations
 
+import json
 import math
 
-from wrra.bench.learning import run_learning_benchmark, steps_to_criterion
+import pytest
+
+from wrra.baselines.agents import oracle_path_length
+from wrra.bench.learning import (
+    HAND_WRITTEN_HOUSES,
+    run_learning_benchmark,
+    run_transfer_study,
+    steps_to_criterion,
+)
 from wrra.bench.results import EpisodeRow
+from wrra.errors import ConfigError
 
 
 def _rows(successes, behaviors):
@@ -48,3 +58,50 @@ def test_tiny_learning_benchmark_reports_every_part():
     assert report.figures["paper"]["oracle_behaviors"] == 4.0  # the case-study route
     assert 0.0 <= report.figures["jumpstart"]["rate"] <= 1.0
     assert report.figures["cost"]["steps"] > 0
+
+
+def test_tiny_transfer_study_reports_each_variant_and_family(tmp_path):
+    report = run_transfer_study(
+        variants=("default", "renaming-phi"),
+        seeds=1,
+        source_episodes=3,
+        source_houses=2,
+        eval_houses=1,
+        houses=(HAND_WRITTEN_HOUSES[1],),
+        target_episodes=6,
+        zero_shot_episodes=2,
+        backend="serial",
+        progress=False,
+        out_dir=tmp_path,
+    )
+    assert report.figures["failed_runs"] == 0
+    figures = report.figures["variants"]
+    assert set(figures) == {"default", "renaming-phi", "paper-policy"}
+    for variant in ("default", "renaming-phi"):
+        assert set(figures[variant]) == {"eval", "grid3x3"}
+        fig = figures[variant]["eval"]
+        assert set(fig) >= {"zero-shot_spl", "transfer_spl", "spl_1_5", "spl_6_10"}
+        assert "spl_11_15" not in fig  # only 6 target episodes
+        assert 0.0 <= fig["spl_1_5"] <= 1.0
+    assert figures["paper-policy"]["grid3x3"]["policy_success"] == 1.0
+    text = str(report)
+    assert "| renaming-phi | grid3x3 (1) |" in text
+    assert (tmp_path / "study.md").read_text(encoding="utf-8") == text + "\n"
+    # each variant's source policy was saved, with the variant's φ in its metadata
+    policy = json.loads((tmp_path / "policies/renaming-phi/seed-0/policy.json").read_text())
+    assert policy["metadata"]["config"]["abstraction"] == "renaming"
+
+
+def test_unknown_variant_is_refused():
+    with pytest.raises(ConfigError, match="unknown variant"):
+        run_transfer_study(variants=("nope",), progress=False)
+
+
+def test_hand_written_houses_are_valid_and_solvable():
+    from wrra.envs.presets import load_layout
+
+    ranch, grid = (load_layout(p) for p in HAND_WRITTEN_HOUSES)
+    assert (len(ranch.rooms), len(ranch.doors)) == (10, 9)
+    assert (len(grid.rooms), len(grid.doors)) == (9, 12)
+    for layout in (ranch, grid):
+        assert math.isfinite(oracle_path_length(layout)) and oracle_path_length(layout) > 0

@@ -18,8 +18,29 @@ def test_defaults_are_valid_and_documented() -> None:
     assert "paper" in source
 
 
+def test_transfer_defaults_are_the_chosen_ingredients() -> None:
+    config = SarsaConfig()
+    assert (config.abstraction, config.ground_init, config.exploration) == (
+        "roles",
+        "abstract",
+        "abstract",
+    )
+    assert config.q_abstract_init < 0.0 <= config.q_init
+    for name in ("abstraction", "ground_init", "exploration", "q_abstract_init"):
+        doc = _field_doc(name)
+        assert "Default" in doc or "Not 0" in doc, name
+
+
+def _field_doc(name: str) -> str:
+    import inspect
+
+    source = inspect.getsource(SarsaConfig)
+    start = source.index(f"    {name}:")
+    return source[start : source.index('"""', source.index('"""', start) + 3)]
+
+
 def test_dict_round_trip_with_infinite_kappa() -> None:
-    config = SarsaConfig(kappa=math.inf, seed=4, policy_form="epsilon_soft")
+    config = SarsaConfig(kappa=math.inf, seed=4, policy_form="epsilon_soft", abstraction="renaming")
     data = config.to_dict()
     assert data["kappa"] == "inf"
     assert SarsaConfig.from_dict(data) == config
@@ -43,6 +64,9 @@ def test_dict_round_trip_with_infinite_kappa() -> None:
         ("kappa", -1.0, ">= 0"),
         ("transfer_kappa", -0.5, ">= 0"),
         ("grounding", "best", "expected one of uniform, ground_values"),
+        ("abstraction", "counts", "expected one of roles, renaming"),
+        ("ground_init", "zero", "expected one of abstract, constant"),
+        ("exploration", "softmax", "expected one of abstract, uniform"),
         ("q_init", math.inf, "finite"),
         ("q_abstract_init", math.nan, "NaN"),
         ("use_abstract", 1, "True or False"),

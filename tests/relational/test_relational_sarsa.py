@@ -18,6 +18,7 @@ from wrra.relational import (
     Situation,
     TwoLevelSarsa,
 )
+from wrra.relational.roles import abstract_roles
 
 P = Situation.parse
 A = Atom.parse
@@ -25,6 +26,9 @@ FIND = A("findDoor()")
 A_SIT = P("inRoom(r1) ∧ nonTargetRoom(r1) ∧ seeNoDoors()")
 B_SIT = P("inRoom(r2) ∧ nonTargetRoom(r2) ∧ seeNoDoors()")
 OPTIMAL = [A("findDoor()"), A("goToDoor(c1)"), A("goToNextPlace(p1)")]
+#: The value rules before transfer-preserving initialization (these tests' numbers
+#: were computed by hand for them).
+OLD_VALUES = {"ground_init": "constant", "q_abstract_init": 0.0}
 
 
 # --- exact values ---------------------------------------------------------------
@@ -32,7 +36,9 @@ OPTIMAL = [A("findDoor()"), A("goToDoor(c1)"), A("goToNextPlace(p1)")]
 
 def test_exact_q_values_after_two_episodes() -> None:
     env = chain_env()
-    config = SarsaConfig(alpha=0.5, alpha_abstract=0.25, gamma=0.9, kappa=math.inf, seed=7)
+    config = SarsaConfig(
+        alpha=0.5, alpha_abstract=0.25, gamma=0.9, kappa=math.inf, seed=7, **OLD_VALUES
+    )
     agent = TwoLevelSarsa(config)
     records = agent.learn(env, 2, progress=False)
     # By hand. Episode 1: Q_g(a) = 0.5·(-1) = -0.5, Q_g(b) = 0.5·10 = 5;
@@ -55,6 +61,66 @@ def test_exact_q_values_after_two_episodes() -> None:
     assert agent.q_abstract_table() == {sigma: {FIND: 4.003515625}}
 
 
+def test_exact_values_with_ground_values_initialized_from_q_ab() -> None:
+    env = chain_env()
+    config = SarsaConfig(alpha=0.5, alpha_abstract=0.25, gamma=0.9, kappa=math.inf, seed=7)
+    assert (config.ground_init, config.q_abstract_init) == ("abstract", -5.0)
+    sigma = P("inRoom(X) ∧ nonTargetRoom(X) ∧ seeNoDoors()")
+    agent = TwoLevelSarsa(config, q_abstract={sigma: {FIND: 2.0}})
+    agent.learn(env, 1, progress=False)
+    # By hand. a and b are met before any update, so Q_g(a) and Q_g(b) start at
+    # Q_ab(σ, findDoor()) = 2. Step a: Q_g(a) = 2 + 0.5·(-1 + 0.9·2 - 2) = 1.4,
+    # Q_ab = 2 + 0.25·(-1 + 0.9·2 - 2) = 1.7. Step b (terminal):
+    # Q_g(b) = 2 + 0.5·(10 - 2) = 6, Q_ab = 1.7 + 0.25·(10 - 1.7) = 3.775.
+    assert agent.q_value(A_SIT, FIND) == pytest.approx(1.4, abs=1e-12)
+    assert agent.q_value(B_SIT, FIND) == pytest.approx(6.0, abs=1e-12)
+    assert agent.q_abstract_value(A_SIT, FIND) == pytest.approx(3.775, abs=1e-12)
+    # a situation not met yet would start at the current abstract value
+    c_sit = P("inRoom(r3) ∧ nonTargetRoom(r3) ∧ seeNoDoors()")
+    assert agent.q_value(c_sit, FIND) == pytest.approx(3.775, abs=1e-12)
+    # without a value of the abstract pair, q_init
+    fresh = TwoLevelSarsa(SarsaConfig(q_init=-2.0, kappa=math.inf))
+    assert fresh.q_value(c_sit, FIND) == -2.0
+    constant = TwoLevelSarsa(
+        SarsaConfig(ground_init="constant", q_init=-2.0), q_abstract={sigma: {FIND: 2.0}}
+    )
+    assert constant.q_value(c_sit, FIND) == -2.0
+
+
+def test_ground_values_start_from_a_transferred_q_ab() -> None:
+    q = {SIGMA_DOORS: {A("goToDoor(Y)"): 3.0, FIND: 1.0}}
+    agent = TwoLevelSarsa(SarsaConfig(kappa=0.0, epsilon=0.0, epsilon_min=0.0), q_abstract=q)
+    assert agent.q_value(DOORS, A("goToDoor(d2)")) == 3.0
+    assert agent.q_value(DOORS, FIND) == 1.0
+    # the ground level, acting greedily from the start, follows what was transferred
+    assert {agent.act(DOORS, DOOR_VALID) for _ in range(20)} == {
+        A("goToDoor(d1)"),
+        A("goToDoor(d2)"),
+    }
+    blank = TwoLevelSarsa(SarsaConfig(ground_init="constant"), q_abstract=q)
+    assert blank.q_value(DOORS, A("goToDoor(d2)")) == 0.0
+
+
+def test_exploration_is_drawn_from_the_abstract_policy() -> None:
+    q = {SIGMA_DOORS: {A("goToDoor(Y)"): 1.0, FIND: 0.0}}
+    p_door = math.exp(2.0) / (math.exp(2.0) + 1.0)  # softmax, temperature 0.5
+    guided = TwoLevelSarsa(SarsaConfig(kappa=0.0, epsilon=0.2), q_abstract=q)
+    # Q_g reads Q_ab: both doors are greedy; the ε-part follows π_ab grounded.
+    assert guided.probabilities(DOORS, DOOR_VALID) == pytest.approx(
+        {
+            DOOR_VALID[0]: 0.2 * (1 - p_door),
+            DOOR_VALID[1]: 0.8 / 2 + 0.2 * p_door / 2,
+            DOOR_VALID[2]: 0.8 / 2 + 0.2 * p_door / 2,
+        }
+    )
+    uniform = TwoLevelSarsa(
+        SarsaConfig(kappa=0.0, epsilon=0.2, exploration="uniform"), q_abstract=q
+    )
+    assert uniform.probabilities(DOORS, DOOR_VALID) == pytest.approx(
+        {DOOR_VALID[0]: 0.2 / 3, DOOR_VALID[1]: 0.4 + 0.2 / 3, DOOR_VALID[2]: 0.4 + 0.2 / 3}
+    )
+
+
 def test_ground_sarsa_alone_has_no_abstract_table() -> None:
     agent = TwoLevelSarsa(SarsaConfig(alpha=0.5, gamma=0.9, use_abstract=False))
     records = agent.learn(chain_env(), 2, progress=False)
@@ -69,7 +135,7 @@ def test_ground_sarsa_alone_has_no_abstract_table() -> None:
 def test_truncation_bootstraps_and_is_not_a_success() -> None:
     env = chain_env()
     env.max_steps = 1
-    config = SarsaConfig(alpha=0.5, alpha_abstract=0.25, gamma=0.9, kappa=math.inf)
+    config = SarsaConfig(alpha=0.5, alpha_abstract=0.25, gamma=0.9, kappa=math.inf, **OLD_VALUES)
     agent = TwoLevelSarsa(config)
     records = agent.learn(env, 2, progress=False)
     # Q_g(b) stays 0: Q_g(a) = -0.5, then -0.5 + 0.5·(-1 + 0 + 0.5) = -0.75.
@@ -87,18 +153,27 @@ def test_truncation_bootstraps_and_is_not_a_success() -> None:
 
 DOORS = P("inRoom(hall) ∧ seeNonVisitedDoor(d1) ∧ seeNonVisitedDoor(d2)")
 DOOR_VALID = [A("findDoor()"), A("goToDoor(d1)"), A("goToDoor(d2)")]
-SIGMA_DOORS = P("inRoom(X) ∧ seeNonVisitedDoor(Y) ∧ seeNonVisitedDoor(Z)")
+#: φ(DOORS): the role φ gives the two unvisited doors one variable ...
+SIGMA_DOORS = P("inRoom(X) ∧ seeNonVisitedDoor(Y)")
+#: ... the renaming φ one each.
+SIGMA_DOORS_RENAMING = P("inRoom(X) ∧ seeNonVisitedDoor(Y) ∧ seeNonVisitedDoor(Z)")
 
 
-def test_softmax_and_epsilon_soft_abstract_policies() -> None:
-    q = {SIGMA_DOORS: {A("goToDoor(Y)"): 1.0, FIND: 0.0}}
-    soft = TwoLevelSarsa(SarsaConfig(kappa=math.inf, temperature=0.5), q_abstract=q)
+@pytest.mark.parametrize(
+    ("abstraction", "sigma"), [("roles", SIGMA_DOORS), ("renaming", SIGMA_DOORS_RENAMING)]
+)
+def test_softmax_and_epsilon_soft_abstract_policies(abstraction: str, sigma: Situation) -> None:
+    q = {sigma: {A("goToDoor(Y)"): 1.0, FIND: 0.0}}
+    config = SarsaConfig(kappa=math.inf, temperature=0.5, abstraction=abstraction)
+    soft = TwoLevelSarsa(config, q_abstract=q)
     p_door = math.exp(2.0) / (math.exp(2.0) + 1.0)
     probs = soft.probabilities(DOORS, DOOR_VALID)
     assert probs == pytest.approx(
         {DOOR_VALID[0]: 1 - p_door, DOOR_VALID[1]: p_door / 2, DOOR_VALID[2]: p_door / 2}
     )
-    config = SarsaConfig(kappa=math.inf, policy_form="epsilon_soft", abstract_epsilon=0.2)
+    config = SarsaConfig(
+        kappa=math.inf, policy_form="epsilon_soft", abstract_epsilon=0.2, abstraction=abstraction
+    )
     eps = TwoLevelSarsa(config, q_abstract=q)
     assert eps.probabilities(DOORS, DOOR_VALID) == pytest.approx(
         {DOOR_VALID[0]: 0.1, DOOR_VALID[1]: 0.45, DOOR_VALID[2]: 0.45}
@@ -315,3 +390,82 @@ def test_construction_errors() -> None:
         TwoLevelSarsa(abstract_policy=object())  # type: ignore[arg-type]
     with pytest.raises(RuntimeError, match="begin"):
         TwoLevelSarsa().observe(0.0, A_SIT, [FIND], False)
+
+
+# --- one acting rule --------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "config",
+    [
+        SarsaConfig(kappa=1.0, epsilon=0.3, seed=3),
+        SarsaConfig(kappa=2.0, epsilon=0.5, exploration="uniform", grounding="ground_values"),
+        SarsaConfig(kappa=1.0, policy_form="epsilon_soft", abstract_epsilon=0.3, seed=5),
+    ],
+)
+def test_probabilities_are_the_frequencies_of_act(config: SarsaConfig) -> None:
+    s = P(f"{DOORS} ∧ seeVisitedDoor(d3) ∧ seeNextPlace(p4)")
+    valid = [*DOOR_VALID, A("goToDoor(d3)"), A("goToNextPlace(p4)")]
+    start = AbstractPolicy({abstract_roles(s): {A("goToNextPlace(W)"): 0.6, FIND: 0.4}})
+    q = {abstract_roles(s): {A("goToDoor(Y)"): 1.0, A("goToDoor(Z)"): -1.0, FIND: 0.2}}
+    agent = TwoLevelSarsa(config, abstract_policy=start, q_abstract=q)
+    agent.n_ground[s] = 1  # both levels act with visible weight
+    agent.q_ground[(s, A("goToDoor(d2)"))] = 4.0  # a ground value apart from Q_ab
+    expected = agent.probabilities(s, valid)
+    assert sum(expected.values()) == pytest.approx(1.0)
+    n = 8_000
+    counts = dict.fromkeys(valid, 0)
+    for _ in range(n):
+        counts[agent.act(s, valid)] += 1
+    for behavior in valid:
+        p = expected[behavior]
+        assert counts[behavior] / n == pytest.approx(p, abs=4 * math.sqrt(p * (1 - p) / n) + 1e-9)
+
+
+def test_greedy_probabilities_put_all_mass_on_the_greedy_choice() -> None:
+    q = {SIGMA_DOORS: {A("goToDoor(Y)"): 1.0, FIND: 0.0}}
+    agent = TwoLevelSarsa(SarsaConfig(kappa=math.inf), q_abstract=q)
+    greedy = agent.probabilities(DOORS, DOOR_VALID, greedy=True)
+    assert greedy == {DOOR_VALID[0]: 0.0, DOOR_VALID[1]: 0.5, DOOR_VALID[2]: 0.5}
+    assert {agent.act(DOORS, DOOR_VALID, greedy=True) for _ in range(30)} == set(DOOR_VALID[1:])
+
+
+# --- generalization over the number of doors ---------------------------------------
+
+
+def many_doors_house(n: int) -> FakeRelationalEnv:
+    """house_env with ``n`` unvisited doors in view, all leading on."""
+    env = house_env("c1", "c2", "p1")
+    s1 = env.situations["s1"].union(Atom("seeNonVisitedDoor", (f"c{i}",)) for i in range(3, n + 2))
+    env.situations["s1"] = s1
+    for i in range(3, n + 2):
+        env.transitions["s1"][Atom("goToDoor", (f"c{i}",))] = ("s2", -1.0)
+    env.situations["s2"] = s1.union([Atom("seeNextPlace", ("p1",))])
+    return env
+
+
+@pytest.mark.parametrize(("abstraction", "covered"), [("roles", True), ("renaming", False)])
+def test_a_policy_learned_with_one_door_applies_with_many(
+    tmp_path: Path, abstraction: str, covered: bool
+) -> None:
+    source = TwoLevelSarsa(SarsaConfig(seed=0, abstraction=abstraction))
+    source.learn(house_env("c1", "c2", "p1"), 300, progress=False)
+    source.save(tmp_path / "policy.json", tmp_path / "q.json")
+    alone = SarsaConfig(kappa=math.inf, transfer_kappa=math.inf, abstraction=abstraction)
+    agent = TwoLevelSarsa.from_transfer(alone, tmp_path / "policy.json", tmp_path / "q.json")
+    target = many_doors_house(4)
+    s1 = target.situations["s1"]
+    valid = sorted(target.transitions["s1"], key=str)
+    probs = agent.probabilities(s1, valid)
+    to_unvisited = sum(
+        p for b, p in probs.items() if b.predicate == "goToDoor" and b.args != ("c2",)
+    )
+    assert (to_unvisited > 0.9) is covered
+
+
+def test_a_policy_of_another_phi_is_refused(tmp_path: Path) -> None:
+    source = TwoLevelSarsa(SarsaConfig(abstraction="renaming"))
+    source.learn(chain_env(), 2, progress=False)
+    source.save(tmp_path / "policy.json", tmp_path / "q.json")
+    with pytest.raises(ConfigError, match="learned with abstraction 'renaming'"):
+        TwoLevelSarsa.from_transfer(SarsaConfig(), tmp_path / "policy.json", tmp_path / "q.json")

@@ -7,6 +7,13 @@
    reaches 95% with behaviors within 20% of the oracle's, for the transferred policy,
    two-level SARSA from scratch and ground SARSA alone.
 3. The learner's own cost per step against the environment's, in the same episodes.
+
+:func:`run_transfer_study` (``wrra bench learning --ablation``) is the transfer
+study of the learner's own choices: for each variant of :data:`ABLATION` (the
+default ``SarsaConfig`` with one ingredient switched back), source training on
+``train`` houses, then on held-out houses (``eval`` and hand-written layouts) the
+transferred π_ab alone (sampled, no target learning), ``PaperPolicy`` and
+transfer learning, with success and SPL per window of target episodes.
 """
 
 from __future__ import annotations
@@ -14,6 +21,7 @@ from __future__ import annotations
 import math
 import time
 from collections import defaultdict
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -25,7 +33,17 @@ from wrra.bench.protocol import TransferProtocol, make_tasks, run_task
 from wrra.bench.results import EpisodeRow
 from wrra.bench.runner import collect_rows, failures, run_tasks
 
-__all__ = ["LearningReport", "learner_cost", "run_learning_benchmark", "steps_to_criterion"]
+__all__ = [
+    "ABLATION",
+    "HAND_WRITTEN_HOUSES",
+    "LearningReport",
+    "StudyTask",
+    "learner_cost",
+    "run_learning_benchmark",
+    "run_study_task",
+    "run_transfer_study",
+    "steps_to_criterion",
+]
 
 
 def steps_to_criterion(
@@ -247,4 +265,262 @@ def run_learning_benchmark(
 
         write_results(rows, out_dir, settings={"benchmark": "learning"})
         (Path(out_dir) / "learning.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return LearningReport(tuple(lines), figures)
+
+
+# ---------------------------------------------------------------- the transfer study
+
+#: Each ingredient of the default learner against the rule it replaced; the
+#: ``before`` variant has all of them switched back.
+ABLATION: dict[str, tuple[tuple[str, Any], ...]] = {
+    "default": (),
+    "renaming-phi": (("abstraction", "renaming"),),
+    "optimistic-q-ab": (("q_abstract_init", 0.0),),
+    "constant-ground-init": (("ground_init", "constant"),),
+    "uniform-exploration": (("exploration", "uniform"),),
+    "before": (
+        ("abstraction", "renaming"),
+        ("q_abstract_init", 0.0),
+        ("ground_init", "constant"),
+        ("exploration", "uniform"),
+    ),
+}
+
+#: Houses written by hand (not by the generator), in the checkout's benchmarks folder:
+#: a ranch (9 rooms off a 20 m hallway, target at the far end) and a 3 × 3 grid of
+#: 4 m rooms with 12 doors.
+HOUSES_DIR = Path(__file__).resolve().parents[3] / "benchmarks" / "houses"
+HAND_WRITTEN_HOUSES: tuple[str, ...] = (
+    str(HOUSES_DIR / "ranch.json"),
+    str(HOUSES_DIR / "grid3x3.json"),
+)
+
+#: Windows of target episodes (first and last, 1-based, inclusive) of the report.
+WINDOWS: tuple[tuple[int, int], ...] = ((1, 5), (6, 10), (11, 15), (16, 20), (21, 25), (26, 30))
+
+
+@dataclass(frozen=True, slots=True)
+class StudyTask:
+    """One run of the study: a variant's source training (``house == ""``), or its
+    zero-shot and transfer runs on one house, or ``PaperPolicy`` on one house
+    (``variant == "paper-policy"``). ``house`` is ``"eval/<index>"`` or a layout path."""
+
+    variant: str
+    sarsa: tuple[tuple[str, Any], ...]
+    seed: int
+    house: str
+    policy_dir: str
+    source_houses: int
+    source_episodes: int
+    target_episodes: int
+    zero_shot_episodes: int
+    max_behaviors: int = 60
+
+
+def _study_layout(house: str):
+    from wrra.envs.generator import generate_layout
+    from wrra.envs.presets import load_layout
+
+    if house.startswith("eval/"):
+        return generate_layout(int(house.split("/")[1]), family="eval")
+    return load_layout(house)
+
+
+def _study_rows(
+    task: StudyTask, method: str, house: str, records, oracle_length: float, phase: str = "target"
+):
+    from wrra.bench.metrics import spl
+
+    rows, steps = [], 0
+    for i, r in enumerate(records):
+        steps += r.behaviors
+        rows.append(
+            EpisodeRow(
+                method=method,
+                seed=task.seed,
+                house=house,
+                episode=i,
+                success=bool(r.success),
+                behaviors=int(r.behaviors),
+                ticks=int(r.ticks),
+                path_length=float(r.path_length),
+                oracle_length=float(oracle_length),
+                spl=spl(bool(r.success), float(r.path_length), float(oracle_length)),
+                return_=float(r.episode_return),
+                behavior_steps=steps,
+                phase=phase,
+                wall_time=0.0,
+            )
+        )
+    return rows
+
+
+def run_study_task(task: StudyTask) -> list[EpisodeRow]:
+    """Run one :class:`StudyTask` (module level, so workers can import it)."""
+    from dataclasses import replace
+
+    from wrra.baselines.agents import PolicyAgent, oracle_path_length, run_episodes
+    from wrra.envs.house_env import HouseEnv
+    from wrra.relational.config import SarsaConfig
+    from wrra.relational.policy import PaperPolicy
+    from wrra.relational.sarsa import TwoLevelSarsa
+
+    config = replace(SarsaConfig(), **dict(task.sarsa), seed=task.seed)
+    folder = Path(task.policy_dir) / task.variant / f"seed-{task.seed}"
+    policy_path, q_path = folder / "policy.json", folder / "q_abstract.json"
+    base = 1_000_003 * (task.seed + 1)
+    if not task.house:
+        env = HouseEnv(family="train", houses=task.source_houses, max_behaviors=task.max_behaviors)
+        agent = TwoLevelSarsa(config)
+        seeds = [base + i for i in range(task.source_episodes)]
+        records = agent.learn(env, task.source_episodes, progress=False, reset_seeds=seeds)
+        folder.mkdir(parents=True, exist_ok=True)
+        agent.save(policy_path, q_path)
+        return _study_rows(task, f"{task.variant}/source", "train", records, 0.0, "source")
+    layout = _study_layout(task.house)
+    name = task.house if task.house.startswith("eval/") else layout.name
+    env = HouseEnv(layout=layout, max_behaviors=task.max_behaviors)
+    oracle = oracle_path_length(layout, task.max_behaviors)
+    n = max(task.target_episodes, task.zero_shot_episodes)
+    seeds = [base + 7919 * (k + 1) for k in range(n)]
+    if task.variant == "paper-policy":
+        agent = PolicyAgent(PaperPolicy(), seed=task.seed)
+        records = run_episodes(env, agent, task.zero_shot_episodes, reset_seeds=seeds)
+        return _study_rows(task, "paper-policy", name, records, oracle)
+    # π_ab alone: the abstract level always acts and keeps the transferred π_0.
+    alone = replace(config, kappa=math.inf, transfer_kappa=math.inf)
+    zero = TwoLevelSarsa.from_transfer(alone, policy_path, q_path)
+    records = zero.evaluate(env, task.zero_shot_episodes, greedy=False, reset_seeds=seeds)
+    rows = _study_rows(task, f"{task.variant}/zero-shot", name, records, oracle)
+    learner = TwoLevelSarsa.from_transfer(config, policy_path, q_path)
+    records = learner.learn(env, task.target_episodes, progress=False, reset_seeds=seeds)
+    return rows + _study_rows(task, f"{task.variant}/transfer", name, records, oracle)
+
+
+def _family(house: str) -> str:
+    return house.split("/")[0]
+
+
+def _per_seed_mean(rows: list[EpisodeRow], value: Callable[[EpisodeRow], float]) -> float:
+    """Mean over seeds of the per-seed mean over houses and episodes."""
+    by_seed: dict[int, list[float]] = defaultdict(list)
+    for r in rows:
+        by_seed[r.seed].append(value(r))
+    return float(np.mean([np.mean(v) for v in by_seed.values()])) if by_seed else math.nan
+
+
+def summarize_study(rows: list[EpisodeRow]) -> dict[str, dict[str, dict[str, Any]]]:
+    """Figures per variant and family: success and SPL of π_ab alone, of
+    ``PaperPolicy`` (under ``"paper-policy"``), and of transfer learning per window."""
+    out: dict[str, dict[str, dict[str, Any]]] = defaultdict(dict)
+    groups: dict[tuple[str, str, str], list[EpisodeRow]] = defaultdict(list)
+    for r in rows:
+        if r.phase != "target":
+            continue
+        variant, _, kind = r.method.partition("/")
+        groups[(variant, kind or "policy", _family(r.house))].append(r)
+    for (variant, kind, family), rs in sorted(groups.items()):
+        fig = out[variant].setdefault(family, {"houses": len({r.house for r in rs})})
+        fig[f"{kind}_success"] = _per_seed_mean(rs, lambda r: float(r.success))
+        fig[f"{kind}_spl"] = _per_seed_mean(rs, lambda r: r.spl)
+        fig[f"{kind}_behaviors"] = _per_seed_mean(rs, lambda r: float(r.behaviors))
+        if kind == "transfer":
+            for lo, hi in WINDOWS:
+                inside = [r for r in rs if lo <= r.episode + 1 <= hi]
+                if inside:
+                    fig[f"spl_{lo}_{hi}"] = _per_seed_mean(inside, lambda r: r.spl)
+                    fig[f"success_{lo}_{hi}"] = _per_seed_mean(inside, lambda r: float(r.success))
+    return {k: dict(v) for k, v in out.items()}
+
+
+def _study_lines(figures: dict[str, dict[str, dict[str, Any]]], settings: str) -> list[str]:
+    from wrra.markdown import markdown_table
+
+    lines = [f"## Transfer study ({settings})", ""]
+    paper = figures.get("paper-policy", {})
+    header = ["variant", "family", "π_ab alone success / SPL", "PaperPolicy success / SPL"]
+    header += [f"SPL {lo}–{hi}" for lo, hi in WINDOWS]
+    header += ["worst window success"]
+    rows = []
+    for variant, families in figures.items():
+        if variant == "paper-policy":
+            continue
+        for family, f in sorted(families.items()):
+            p = paper.get(family, {})
+            windows = [f.get(f"spl_{lo}_{hi}") for lo, hi in WINDOWS]
+            succ = [f.get(f"success_{lo}_{hi}") for lo, hi in WINDOWS]
+            succ = [x for x in succ if x is not None]
+            rows.append(
+                [
+                    variant,
+                    f"{family} ({f['houses']})",
+                    f"{f.get('zero-shot_success', math.nan):.2f} / "
+                    f"{f.get('zero-shot_spl', math.nan):.2f}",
+                    f"{p.get('policy_success', math.nan):.2f} / "
+                    f"{p.get('policy_spl', math.nan):.2f}",
+                    *("" if w is None else f"{w:.2f}" for w in windows),
+                    f"{min(succ):.2f}" if succ else "",
+                ]
+            )
+    lines.append(markdown_table(header, rows))
+    return lines
+
+
+def run_transfer_study(
+    variants: tuple[str, ...] = tuple(ABLATION),
+    seeds: int = 1,
+    source_episodes: int = 300,
+    source_houses: int = 40,
+    eval_houses: int = 10,
+    houses: tuple[str, ...] = HAND_WRITTEN_HOUSES,
+    target_episodes: int = 30,
+    zero_shot_episodes: int = 10,
+    jobs: int = 1,
+    backend: str = "loky",
+    progress: bool = True,
+    out_dir: str | Path | None = None,
+) -> LearningReport:
+    """Source training, then π_ab alone, ``PaperPolicy`` and transfer learning on
+    held-out houses, for each variant of :data:`ABLATION` named in ``variants``.
+
+    Raises:
+        ConfigError: an unknown variant.
+    """
+    import tempfile
+
+    from wrra.errors import ConfigError
+
+    unknown = [v for v in variants if v not in ABLATION]
+    if unknown:
+        raise ConfigError(f"unknown variant(s) {unknown}; choose from {', '.join(ABLATION)}")
+    targets = [f"eval/{i}" for i in range(eval_houses)] + list(houses)
+    with tempfile.TemporaryDirectory() as tmp:
+        policy_dir = str(Path(out_dir) / "policies") if out_dir else tmp
+
+        def task(variant: str, seed: int, house: str) -> StudyTask:
+            sarsa = ABLATION.get(variant, ())
+            counts = (source_houses, source_episodes, target_episodes, zero_shot_episodes)
+            return StudyTask(variant, sarsa, seed, house, policy_dir, *counts)
+
+        sources = [task(v, s, "") for v in variants for s in range(seeds)]
+        paper = [task("paper-policy", s, h) for s in range(seeds) for h in targets]
+        target = [task(v, s, h) for v in variants for s in range(seeds) for h in targets]
+        kw = dict(jobs=jobs, backend=backend, progress=progress)
+        results = run_tasks(run_study_task, sources + paper, **kw)
+        results += run_tasks(run_study_task, target, **kw)
+    bad = failures(results)
+    rows = collect_rows(results)
+    figures: dict[str, Any] = {"variants": summarize_study(rows), "failed_runs": len(bad)}
+    settings = (
+        f"{seeds} seed(s), {source_episodes} source episodes on {source_houses} train houses, "
+        f"{eval_houses} eval houses + {len(houses)} hand-written, {zero_shot_episodes} episodes "
+        f"of π_ab alone and PaperPolicy, {target_episodes} of transfer learning"
+    )
+    lines = _study_lines(figures["variants"], settings)
+    lines += [f"- failed: {r.describe()}" for r in bad]
+    if out_dir is not None:
+        from wrra.bench.results import write_results
+
+        write_results(rows, out_dir, settings={"benchmark": "learning-study"})
+        (Path(out_dir) / "study.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
     return LearningReport(tuple(lines), figures)

@@ -6,6 +6,7 @@ import argparse
 import json
 
 from wrra.cli import CommandError
+from wrra.commands._checks import check_output_dir, non_negative_int, positive_int
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -25,13 +26,42 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     t.add_argument("--out", required=True, metavar="DIR", help="folder for the result files")
     t.add_argument("--no-progress", action="store_true", help="no progress bar")
     lr = sub.add_parser("learning", help="two-level SARSA's learning and transfer goals")
-    lr.add_argument("--seeds", type=int, default=5)
-    lr.add_argument("--paper-episodes", type=int, default=100)
-    lr.add_argument("--target-houses", type=int, default=20)
-    lr.add_argument("--target-episodes", type=int, default=40)
-    lr.add_argument("--source-episodes", type=int, default=300)
-    lr.add_argument("--jobs", type=int, default=2)
-    lr.add_argument("--out", metavar="DIR", help="also write the rows and learning.md here")
+    lr.add_argument("--seeds", type=positive_int, help="seeds (default 5; 1 with --ablation)")
+    lr.add_argument("--paper-episodes", type=positive_int, default=100)
+    lr.add_argument("--target-houses", type=positive_int, default=20)
+    lr.add_argument(
+        "--target-episodes",
+        type=positive_int,
+        help="per target house (default 40; 30 with --ablation)",
+    )
+    lr.add_argument("--source-episodes", type=positive_int, default=300)
+    lr.add_argument("--source-houses", type=positive_int, default=40)
+    lr.add_argument("--jobs", type=positive_int, default=2)
+    lr.add_argument("--out", metavar="DIR", help="also write the rows and the report here")
+    lr.add_argument(
+        "--ablation",
+        action="store_true",
+        help="the transfer study: each learner ingredient switched back in turn, "
+        "π_ab alone, PaperPolicy and transfer learning on held-out houses",
+    )
+    lr.add_argument(
+        "--variants", nargs="+", metavar="V", help="--ablation: variants to run (default all)"
+    )
+    lr.add_argument(
+        "--eval-houses", type=non_negative_int, default=10, help="--ablation: eval houses"
+    )
+    lr.add_argument(
+        "--houses",
+        nargs="*",
+        metavar="JSON",
+        help="--ablation: hand-written layouts (default the ranch and the 3 × 3 grid)",
+    )
+    lr.add_argument(
+        "--zero-shot-episodes",
+        type=positive_int,
+        default=10,
+        help="--ablation: episodes of π_ab alone and of PaperPolicy per house",
+    )
     kb = sub.add_parser("kb", help="knowledge base: numpy against pgmpy place inference")
     kb.add_argument("--repeats", type=int, default=200)
     kb.add_argument("--json", action="store_true")
@@ -88,25 +118,56 @@ def run_and_report(protocol, args: argparse.Namespace) -> int:
     return 1 if report.failed else 0
 
 
+def _learning(args: argparse.Namespace) -> int:
+    from wrra.bench.learning import (
+        ABLATION,
+        HAND_WRITTEN_HOUSES,
+        run_learning_benchmark,
+        run_transfer_study,
+    )
+
+    if args.out is not None:
+        check_output_dir(args.out, "--out")
+    if not args.ablation:
+        report = run_learning_benchmark(
+            seeds=args.seeds or 5,
+            paper_episodes=args.paper_episodes,
+            target_houses=args.target_houses,
+            target_episodes=args.target_episodes or 40,
+            source_episodes=args.source_episodes,
+            source_houses=args.source_houses,
+            jobs=args.jobs,
+            out_dir=args.out,
+        )
+        print(report)
+        return 0
+    variants = tuple(args.variants or ABLATION)
+    unknown = [v for v in variants if v not in ABLATION]
+    if unknown:
+        raise CommandError(f"unknown variant(s) {unknown}; choose from {', '.join(ABLATION)}")
+    report = run_transfer_study(
+        variants=variants,
+        seeds=args.seeds or 1,
+        source_episodes=args.source_episodes,
+        source_houses=args.source_houses,
+        eval_houses=args.eval_houses,
+        houses=tuple(HAND_WRITTEN_HOUSES if args.houses is None else args.houses),
+        target_episodes=args.target_episodes or 30,
+        zero_shot_episodes=args.zero_shot_episodes,
+        jobs=args.jobs,
+        progress=False,
+        out_dir=args.out,
+    )
+    print(report)
+    return 1 if report.figures["failed_runs"] else 0
+
+
 def run(args: argparse.Namespace) -> int:
     name = args.bench_command
     if name == "transfer":
         return _transfer(args)
     if name == "learning":
-        from wrra.bench.learning import run_learning_benchmark
-
-        print(
-            run_learning_benchmark(
-                seeds=args.seeds,
-                paper_episodes=args.paper_episodes,
-                target_houses=args.target_houses,
-                target_episodes=args.target_episodes,
-                source_episodes=args.source_episodes,
-                jobs=args.jobs,
-                out_dir=args.out,
-            )
-        )
-        return 0
+        return _learning(args)
     if name == "kb":
         from wrra.kb.bench import format_table, run_kb_benchmark
 

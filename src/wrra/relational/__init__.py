@@ -15,7 +15,6 @@ from wrra.relational.abstraction import (
     match,
 )
 from wrra.relational.config import SarsaConfig
-from wrra.relational.interning import Choices, Interner
 from wrra.relational.logic import Atom, Situation, is_variable
 from wrra.relational.policy import (
     PAPER_RULES,
@@ -39,10 +38,8 @@ __all__ = [
     "AbstractionError",
     "Atom",
     "BehaviorSpace",
-    "Choices",
     "EpisodeRecord",
     "FlatFeatures",
-    "Interner",
     "PaperPolicy",
     "Policy",
     "RandomPolicy",

@@ -9,10 +9,20 @@ from typing import Any
 
 from wrra.errors import ConfigError
 
-__all__ = ["GROUNDING_RULES", "POLICY_FORMS", "SarsaConfig"]
+__all__ = [
+    "ABSTRACTIONS",
+    "EXPLORATION_RULES",
+    "GROUNDING_RULES",
+    "GROUND_INIT_RULES",
+    "POLICY_FORMS",
+    "SarsaConfig",
+]
 
 POLICY_FORMS = ("softmax", "epsilon_soft")
 GROUNDING_RULES = ("uniform", "ground_values")
+ABSTRACTIONS = ("roles", "renaming")
+GROUND_INIT_RULES = ("abstract", "constant")
+EXPLORATION_RULES = ("abstract", "uniform")
 
 
 @dataclass(frozen=True)
@@ -79,12 +89,45 @@ class SarsaConfig:
     ``"uniform"`` among its valid groundings (the paper's random choice of a door),
     or ``"ground_values"``: the grounding with the highest Q_g (ties uniform)."""
 
-    q_init: float = 0.0
-    """Initial Q_g value of unseen pairs. With negative step rewards, 0 is
-    optimistic and drives ground exploration."""
+    abstraction: str = "roles"
+    """φ, the map from ground to abstract situations: ``"roles"``
+    (:mod:`wrra.relational.roles`: terms that play the same role become one
+    variable, so a situation with three terms of a kind in view abstracts as with
+    one, the paper's existential reading) or ``"renaming"``
+    (:mod:`wrra.relational.abstraction`: one variable per term, situations equal
+    only up to renaming). Default ``"roles"``: with ``"renaming"`` every number of
+    doors in view is a different σ and nothing learned with two doors helps with
+    three, so π_ab learned on small houses is uniform in a hallway with nine."""
 
-    q_abstract_init: float = 0.0
-    """Initial Q_ab value of unseen pairs."""
+    ground_init: str = "abstract"
+    """Initial value of a ground pair (s, a), fixed for every valid a when the
+    learner first acts in s while learning: ``"abstract"``, Q_ab(φ(s), α) of its
+    abstract pair at that time when that has a value (learned, or transferred),
+    else ``q_init``; or ``"constant"``, always ``q_init``. Default
+    ``"abstract"``: a new house starts its ground table from what was transferred,
+    so when the ground level takes over it acts as π_ab's best behaviors did
+    instead of trying every untried pair first (Koga et al.'s use of the abstract
+    level to speed up the ground one). Without an abstract level, ``q_init``."""
+
+    exploration: str = "abstract"
+    """Where the ε-part of the ground level's ε-greedy choice draws from:
+    ``"abstract"``, π_ab grounded (as the abstract level would act); or
+    ``"uniform"`` over the valid behaviors. Default ``"abstract"``: exploration
+    guided by the abstract policy (Koga et al.) tries behaviors that worked
+    elsewhere, not ones known to waste steps. Without an abstract level, uniform."""
+
+    q_init: float = 0.0
+    """Initial Q_g value of pairs that get no value from ``ground_init``. With −1
+    per behavior, 0 is optimistic and drives ground exploration; kept at 0 so
+    ground SARSA alone (``use_abstract=False``) explores as before."""
+
+    q_abstract_init: float = -5.0
+    """Initial Q_ab value of unseen pairs. Not 0: against −1 per behavior, 0 is
+    optimistic, so π_ab (a softmax of Q_ab) and the exported policy favoured
+    abstract behaviors never tried over ones that worked. −5 is below the value
+    of any behavior on a route to the target of a house the size of ours (about
+    +3 to +9) and above a failed episode's (about −15 to −60), so an untried α is
+    still tried before one known to fail."""
 
     use_abstract: bool = True
     """False gives plain ground SARSA (no Q_ab, no π_ab), for comparison."""
@@ -124,8 +167,14 @@ class SarsaConfig:
         in_range("abstract_epsilon", 0.0, 1.0)
         if self.policy_form not in POLICY_FORMS:
             raise fail("policy_form", f"expected one of {', '.join(POLICY_FORMS)}")
-        if self.grounding not in GROUNDING_RULES:
-            raise fail("grounding", f"expected one of {', '.join(GROUNDING_RULES)}")
+        for name, allowed in (
+            ("grounding", GROUNDING_RULES),
+            ("abstraction", ABSTRACTIONS),
+            ("ground_init", GROUND_INIT_RULES),
+            ("exploration", EXPLORATION_RULES),
+        ):
+            if getattr(self, name) not in allowed:
+                raise fail(name, f"expected one of {', '.join(allowed)}")
         if not (0.0 < self.temperature < math.inf):
             raise fail("temperature", "must be positive and finite")
         for name in ("kappa", "transfer_kappa"):

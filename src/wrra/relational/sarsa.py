@@ -8,23 +8,31 @@ A stochastic abstract policy π_ab(σ, α) = P(α | σ) is derived from Q_ab; ac
 it samples α and grounds it, a = grounding(α, s). A transferred π_ab starts the
 learner in a new house with an empty ground table.
 
-Our choices, where the papers leave details open (all in :class:`SarsaConfig`):
+The module reads top to bottom as the algorithm runs:
 
-- π_ab is a softmax or an ε-soft distribution over the abstract behaviors valid in
-  s (those with a valid grounding); invalid ones get no mass.
-- Level mixing: in s visited n(s) times while learning, π_ab acts with probability
-  kappa / (kappa + n(s)), else Q_g acts ε-greedily. The executed action updates
-  both tables whichever level chose it.
-- A starting abstract policy π_0 (transferred, or the paper's rules) is blended
-  with the learned one: π_ab = β·π_0 + (1 − β)·π_Q, β = transfer_kappa /
-  (transfer_kappa + m(σ)), m(σ) counting abstract updates at σ in this learner.
-- Grounding is uniform among the valid groundings or by the best Q_g.
-- Greedy acting (``act(..., greedy=True)``, ``evaluate``) uses π_ab's most likely
-  α when kappa / (kappa + n(s)) >= 1/2, else argmax Q_g; ties are broken at random.
-- Truncation bootstraps from the action the policy would take next (a time limit
-  is not a terminal state); termination does not bootstrap.
-- ε decays per episode; ties and samples use the learner's seeded generator over
-  behaviors sorted by str.
+1. φ (``SarsaConfig.abstraction``): the role abstraction, where terms of one role
+   share a variable, or the renaming one.
+2. ``_policy(s, valid)``: the learner's whole acting rule, as two distributions
+   over the valid ground behaviors and the probability of using the first:
+   - the abstract level, with probability w = kappa / (kappa + n(s)), n(s) the
+     times the learner acted in s while learning: π_ab(σ, α), a softmax or ε-soft
+     of Q_ab over the abstract behaviors valid in s, blended with a starting
+     policy π_0 as β·π_0 + (1 − β)·π_Q with β = transfer_kappa / (transfer_kappa
+     + m(σ)), m(σ) the abstract updates at σ; α grounded uniformly or by Q_g;
+   - the ground level otherwise: ε-greedy on Q_g, its ε-part drawn from π_ab
+     grounded (or uniformly, ``exploration``).
+   ``act`` samples from it (level first, then behavior), ``probabilities`` returns
+   the mixture, and greedy acting is the same function with ε = 0, π_ab's most
+   likely α and the level of larger weight (ties at random).
+3. ``observe``: the SARSA updates of both tables. The ground pairs of a situation
+   get their initial values when the learner first acts there while learning:
+   their abstract pairs' values at that time (``ground_init``). Truncation
+   bootstraps from the action the policy would take next (a time limit is not a
+   terminal state); termination does not bootstrap. ε decays per episode.
+4. Episodes (``learn``, ``evaluate``), inspection and export.
+
+All randomness comes from the learner's seeded generator; behaviors are sorted by
+str before any draw.
 """
 
 from __future__ import annotations
@@ -32,6 +40,7 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -39,7 +48,6 @@ import numpy as np
 from wrra.errors import ConfigError
 from wrra.relational.abstraction import abstract, abstract_behavior
 from wrra.relational.config import SarsaConfig
-from wrra.relational.interning import Choices, Interner, pack
 from wrra.relational.logic import Atom, Situation
 from wrra.relational.policy import (
     AbstractPolicy,
@@ -49,10 +57,31 @@ from wrra.relational.policy import (
     save_q_abstract,
 )
 from wrra.relational.records import EpisodeRecord
+from wrra.relational.roles import abstract_behavior_roles, abstract_roles, collapse
 
-__all__ = ["TwoLevelSarsa"]
+__all__ = ["Decision", "TwoLevelSarsa"]
 
-_BUFFER = 4096
+Key = tuple[Situation, Atom]
+
+
+# --- 1. φ -------------------------------------------------------------------------
+
+
+def _view_roles(situation: Situation, valid: Sequence[Atom]) -> tuple[Situation, list[Atom]]:
+    view = collapse(situation)
+    return view.situation, sorted({view.behavior(b) for b in valid}, key=str)
+
+
+def _view_renaming(situation: Situation, valid: Sequence[Atom]) -> tuple[Situation, list[Atom]]:
+    return situation, list(valid)
+
+
+#: abstraction name -> (φ(s), abstract behavior of a in s, the situation and valid
+#: behaviors a starting policy is asked about, so its rows are read with the same φ).
+ABSTRACTIONS = {
+    "roles": (abstract_roles, abstract_behavior_roles, _view_roles),
+    "renaming": (abstract, abstract_behavior, _view_renaming),
+}
 
 
 def _ratio(kappa: float, n: int) -> float:
@@ -64,6 +93,33 @@ def _ratio(kappa: float, n: int) -> float:
     return kappa / (kappa + n)
 
 
+def _argmax_share(values: Sequence[float]) -> list[float]:
+    """1 on the maximum of ``values``, shared among ties."""
+    top = max(values)
+    ties = sum(v == top for v in values)
+    return [1.0 / ties if v == top else 0.0 for v in values]
+
+
+@dataclass(frozen=True, slots=True)
+class Decision:
+    """What the learner does in one situation: with probability ``abstract_weight``
+    the abstract level acts and draws from ``abstract``, else the ground level
+    draws from ``ground``; both are over ``behaviors`` (sorted by str)."""
+
+    behaviors: tuple[Atom, ...]
+    abstract_weight: float
+    abstract: tuple[float, ...]
+    ground: tuple[float, ...]
+
+    def probabilities(self) -> dict[Atom, float]:
+        """P(a | s) = w·P_ab(a) + (1 − w)·P_g(a)."""
+        w = self.abstract_weight
+        return {
+            b: w * pa + (1.0 - w) * pg
+            for b, pa, pg in zip(self.behaviors, self.abstract, self.ground, strict=True)
+        }
+
+
 class TwoLevelSarsa:
     """Tabular SARSA at the ground and the abstract level at once.
 
@@ -73,7 +129,7 @@ class TwoLevelSarsa:
             loaded from a source task, or :class:`PaperPolicy`); blended with the
             learned π_ab as described in the module docstring.
         q_abstract: a starting Q_ab ``{σ: {α: value}}`` (e.g. from
-            ``load_q_abstract``).
+            ``load_q_abstract``), keyed with the configured φ.
 
     Raises:
         ConfigError: a starting abstract policy or Q_ab with ``use_abstract=False``.
@@ -106,33 +162,24 @@ class TwoLevelSarsa:
             raise TypeError(
                 f"abstract_policy needs abstract_probabilities(); got {abstract_policy!r}"
             )
-        self.interner = Interner()
-        self._qg: dict[int, float] = {}
-        self._qab: dict[int, float] = {}
-        self._visits: dict[int, int] = {}
-        self._ab_updates: dict[int, int] = {}
-        self._prior = abstract_policy
-        self._prior_rows: dict[int, tuple[float, ...] | None] = {}
-        self._rng = np.random.default_rng(config.seed)
-        self._buf: list[float] = []
-        self._pos = 0
-        self._epsilon = config.epsilon
-        # Hot-path copies of the (frozen) config: attribute lookups cost per step.
-        self._alpha = config.alpha
-        self._alpha_abstract = config.alpha_abstract
-        self._gamma = config.gamma
-        self._q_init = config.q_init
-        self._q_abstract_init = config.q_abstract_init
-        self._kappa = config.kappa
-        self._use_abstract = config.use_abstract
-        self._current: tuple[Choices, int] | None = None
-        self._trace: list[tuple[Atom, bool]] = []
+        self.phi, self.abstract_behavior_of, self._view = ABSTRACTIONS[config.abstraction]
+        self.q_ground: dict[Key, float] = {}  # Q_g(s, a) of the situations met while learning
+        self.q_abstract: dict[Key, float] = {}  # Q_ab(σ, α), updated or loaded
+        self.n_ground: dict[Situation, int] = {}  # n(s): times acted in s while learning
+        self.n_abstract: dict[Situation, int] = {}  # m(σ): abstract updates at σ
+        self.prior = abstract_policy
+        # π_0's row per (s, valid behaviors), normalized over the valid α; None: no opinion.
+        self._prior_rows: dict[tuple[Situation, tuple[Atom, ...]], dict[Atom, float] | None] = {}
+        self._met: dict[Situation, set[Atom]] = {}  # σ -> abstract behaviors found valid
+        self.rng = np.random.default_rng(config.seed)
+        self.epsilon = config.epsilon
         self.episodes_done = 0
         self.last_level: str | None = None
+        self._current: tuple[Situation, Atom] | None = None  # (s_t, a_t) of the episode
+        self._trace: list[tuple[Atom, bool]] = []  # (behavior, chosen by π_ab)
         if q_abstract:
             self._load_q_abstract(q_abstract)
 
-    # construction ---------------------------------------------------------
     @classmethod
     def from_transfer(
         cls,
@@ -145,8 +192,19 @@ class TwoLevelSarsa:
 
         Raises:
             FileNotFoundError, PolicyFormatError: a missing or malformed file.
+            ConfigError: the policy was learned with another φ than ``config``'s.
         """
+        config = config or SarsaConfig()
         policy = AbstractPolicy.load(policy_path)
+        saved = policy.metadata.get("config")
+        if isinstance(saved, Mapping):
+            # Files written before φ was selectable used the renaming φ.
+            used = saved.get("abstraction", "renaming")
+            if used != config.abstraction:
+                raise ConfigError(
+                    f"{policy_path}: learned with abstraction {used!r}, but "
+                    f"SarsaConfig.abstraction = {config.abstraction!r}"
+                )
         q_ab = load_q_abstract(q_abstract_path) if q_abstract_path is not None else None
         return cls(config, abstract_policy=policy, q_abstract=q_ab)
 
@@ -155,137 +213,127 @@ class TwoLevelSarsa:
             return ValueError(f"q_abstract: {problem}")
 
         for sigma, row in _canonical(table.items(), fail, merge=False).items():
-            sid = self.interner.abstract_situation_id(sigma)
             for alpha, value in row.items():
                 if not math.isfinite(value):
                     raise fail(f"{sigma}: value of {alpha} is {value!r}")
-                self._qab[pack(sid, self.interner.abstract_behavior_id(alpha))] = value
+                self.q_abstract[(sigma, alpha)] = value
 
-    # randomness -----------------------------------------------------------
-    def _u(self) -> float:
-        pos = self._pos
-        if pos == len(self._buf):
-            # Batches: one numpy call per 4096 draws instead of one per draw.
-            self._buf = self._rng.random(_BUFFER).tolist()
-            pos = 0
-        self._pos = pos + 1
-        return self._buf[pos]
+    # --- 2. the policy ----------------------------------------------------------
 
-    def _pick(self, values: Sequence[float]) -> int:
-        """Index of the maximum, ties broken uniformly."""
-        best = max(values)
-        ties = [i for i, v in enumerate(values) if v == best]
-        return ties[0] if len(ties) == 1 else ties[int(self._u() * len(ties))]
+    def _q_ab(self, sigma: Situation, alpha: Atom) -> float:
+        return self.q_abstract.get((sigma, alpha), self.config.q_abstract_init)
 
-    # policies -------------------------------------------------------------
-    def _prior_row(self, c: Choices) -> tuple[float, ...] | None:
-        try:
-            return self._prior_rows[c.index]
-        except KeyError:
-            pass
-        row = None
-        if self._prior is not None:
-            situation = self.interner.situation(c.situation_id)
-            probs = self._prior.abstract_probabilities(situation, c.behaviors)
-            if probs is not None:
-                row = tuple(float(probs.get(a, 0.0)) for a in c.abstract_behaviors)
-                total = sum(row)
-                row = tuple(p / total for p in row) if total > 0 else None
-        self._prior_rows[c.index] = row
-        return row
-
-    def _learned_pi(self, keys: Sequence[int]) -> list[float]:
+    def _initial_q_g(self, s: Situation, a: Atom) -> float:
         cfg = self.config
-        init = cfg.q_abstract_init
-        qab = self._qab
-        qs = [qab.get(k, init) for k in keys]
+        if cfg.use_abstract and cfg.ground_init == "abstract":
+            return self.q_abstract.get((self.phi(s), self.abstract_behavior_of(a, s)), cfg.q_init)
+        return cfg.q_init
+
+    def _q_g(self, s: Situation, a: Atom) -> float:
+        value = self.q_ground.get((s, a))
+        return self._initial_q_g(s, a) if value is None else value
+
+    def _meet(self, s: Situation, valid: Sequence[Atom]) -> None:
+        """Fix the initial Q_g of every valid pair of ``s`` the first time the
+        learner acts there while learning. All at once, so the groundings of one α
+        start equal and one failing does not drag its untried siblings down."""
+        for a in valid:
+            if (s, a) not in self.q_ground:
+                self.q_ground[(s, a)] = self._initial_q_g(s, a)
+
+    def _prior_row(self, s: Situation, behaviors: tuple[Atom, ...]) -> dict[Atom, float] | None:
+        key = (s, behaviors)
+        if key not in self._prior_rows:
+            row = None
+            if self.prior is not None:
+                found = self.prior.abstract_probabilities(*self._view(s, behaviors))
+                total = sum(found.values()) if found else 0.0
+                if found and total > 0.0:
+                    row = {alpha: p / total for alpha, p in found.items()}
+            self._prior_rows[key] = row
+        return self._prior_rows[key]
+
+    def _pi_ab(
+        self, sigma: Situation, alphas: Sequence[Atom], prior: Mapping[Atom, float] | None
+    ) -> list[float]:
+        """π_ab(σ, ·) over ``alphas``: the learned softmax or ε-soft of Q_ab, blended
+        with the starting policy's row when there is one."""
+        cfg = self.config
+        qs = [self._q_ab(sigma, alpha) for alpha in alphas]
         if cfg.policy_form == "softmax":
             top = max(qs)
-            t = cfg.temperature
-            e = [math.exp((q - top) / t) for q in qs]
-            total = sum(e)
-            return [x / total for x in e]
-        top = max(qs)
-        greedy = [q == top for q in qs]
-        n_top = sum(greedy)
-        eps = cfg.abstract_epsilon
-        base = eps / len(qs)
-        return [base + (1.0 - eps) / n_top if g else base for g in greedy]
-
-    def _pi(self, c: Choices) -> list[float]:
-        """π_ab(σ, ·) over ``c.abstract_behaviors``."""
-        probs = self._learned_pi(c.abstract_keys)
-        if self._prior is not None:
-            row = self._prior_row(c)
-            if row is not None:
-                beta = _ratio(self.config.transfer_kappa, self._ab_updates.get(c.abstract_id, 0))
-                probs = [beta * r + (1.0 - beta) * p for r, p in zip(row, probs, strict=True)]
+            weights = [math.exp((q - top) / cfg.temperature) for q in qs]
+            total = sum(weights)
+            probs = [x / total for x in weights]
+        else:
+            eps = cfg.abstract_epsilon
+            probs = [eps / len(qs) + (1.0 - eps) * g for g in _argmax_share(qs)]
+        if prior is not None:
+            beta = _ratio(cfg.transfer_kappa, self.n_abstract.get(sigma, 0))
+            probs = [
+                beta * prior.get(alpha, 0.0) + (1.0 - beta) * p
+                for alpha, p in zip(alphas, probs, strict=True)
+            ]
         return probs
 
-    def _choose_ground(self, c: Choices, greedy: bool) -> int:
-        keys = c.keys
-        n = len(keys)
-        eps = self._epsilon
-        if not greedy and eps > 0.0 and self._u() < eps:
-            return int(self._u() * n)
-        if n == 1:
-            return 0
-        get = self._qg.get
-        init = self._q_init
-        # One pass for the maximum; ties (common while Q_g is young) get a second.
-        best = get(keys[0], init)
-        pos = 0
-        tied = False
-        for i in range(1, n):
-            v = get(keys[i], init)
-            if v > best:
-                best, pos, tied = v, i, False
-            elif v == best:
-                tied = True
-        if not tied:
-            return pos
-        ties = [i for i in range(n) if get(keys[i], init) == best]
-        return ties[int(self._u() * len(ties))]
-
-    def _choose_abstract(self, c: Choices, greedy: bool) -> int:
-        probs = self._pi(c)
-        if greedy:
-            j = self._pick(probs)
+    def _policy(self, s: Situation, valid: Sequence[Atom], greedy: bool = False) -> Decision:
+        """The acting rule in ``s`` (see the module docstring)."""
+        if not isinstance(s, Situation):
+            raise TypeError(f"expected a Situation, got {type(s).__name__}")
+        behaviors = tuple(sorted(set(valid), key=str))
+        if not behaviors:
+            raise ValueError(f"no valid behavior in {s}")
+        cfg = self.config
+        n = len(behaviors)
+        qg = [self._q_g(s, a) for a in behaviors]
+        if not cfg.use_abstract:
+            uniform = [1.0 / n] * n
+            weight, p_ab = 0.0, uniform
         else:
-            u = self._u()
-            j = len(probs) - 1
-            acc = 0.0
-            for i, p in enumerate(probs):
-                acc += p
-                if u < acc:
-                    j = i
-                    break
-        group = c.groups[j]
-        if len(group) == 1:
-            return group[0]
-        if self.config.grounding == "uniform":
-            return group[int(self._u() * len(group))]
-        qg = self._qg
-        init = self.config.q_init
-        return group[self._pick([qg.get(c.keys[i], init) for i in group])]
-
-    def _choose(self, c: Choices, greedy: bool) -> tuple[int, bool]:
-        """(position of the chosen behavior in ``c``, whether π_ab chose it)."""
-        if not c.behaviors:
-            raise ValueError(f"no valid behavior in {self.interner.situation(c.situation_id)}")
-        if self._use_abstract:
-            kappa = self._kappa
-            if kappa > 0.0:
-                n = self._visits.get(c.situation_id, 0)
-                if greedy:
-                    use = n <= kappa  # kappa / (kappa + n) >= 1/2
+            sigma = self.phi(s)
+            alpha_of = [self.abstract_behavior_of(a, s) for a in behaviors]
+            alphas = sorted(set(alpha_of), key=str)
+            self._met.setdefault(sigma, set()).update(alphas)
+            pi = self._pi_ab(sigma, alphas, self._prior_row(s, behaviors))
+            if greedy:
+                pi = _argmax_share(pi)
+            p_ab = [0.0] * n
+            for alpha, p in zip(alphas, pi, strict=True):
+                members = [i for i in range(n) if alpha_of[i] == alpha]
+                if cfg.grounding == "uniform":
+                    shares = [1.0 / len(members)] * len(members)
                 else:
-                    use = n == 0 or kappa == math.inf or self._u() * (kappa + n) < kappa
-                if use:
-                    return self._choose_abstract(c, greedy), True
-        return self._choose_ground(c, greedy), False
+                    shares = _argmax_share([qg[i] for i in members])
+                for i, share in zip(members, shares, strict=True):
+                    p_ab[i] += p * share
+            weight = _ratio(cfg.kappa, self.n_ground.get(s, 0))
+            if greedy:
+                weight = 1.0 if weight >= 0.5 else 0.0
+        eps = 0.0 if greedy else self.epsilon
+        explore = p_ab if cfg.use_abstract and cfg.exploration == "abstract" else [1.0 / n] * n
+        p_g = [eps * e + (1.0 - eps) * g for e, g in zip(explore, _argmax_share(qg), strict=True)]
+        return Decision(behaviors, weight, tuple(p_ab), tuple(p_g))
 
-    # acting ---------------------------------------------------------------
+    def _draw(self, probs: Sequence[float]) -> int:
+        u = self.rng.random()
+        acc = 0.0
+        last = 0
+        for i, p in enumerate(probs):
+            if p > 0.0:
+                acc += p
+                last = i
+                if u < acc:
+                    return i
+        return last  # rounding left u just above the total
+
+    def _choose(self, s: Situation, valid: Sequence[Atom], greedy: bool) -> tuple[Atom, bool]:
+        """A behavior drawn from ``_policy`` and whether π_ab chose it."""
+        d = self._policy(s, valid, greedy)
+        w = d.abstract_weight
+        from_abstract = w == 1.0 or (w > 0.0 and self.rng.random() < w)
+        i = self._draw(d.abstract if from_abstract else d.ground)
+        return d.behaviors[i], from_abstract
+
     def act(
         self, situation: Situation, valid_behaviors: Sequence[Atom], greedy: bool = False
     ) -> Atom:
@@ -294,57 +342,33 @@ class TwoLevelSarsa:
         Raises:
             ValueError: no valid behavior.
         """
-        c = self.interner.choices(situation, valid_behaviors)
-        i, from_abstract = self._choose(c, greedy)
+        behavior, from_abstract = self._choose(situation, valid_behaviors, greedy)
         self.last_level = "abstract" if from_abstract else "ground"
-        return c.behaviors[i]
+        return behavior
 
     def probabilities(
-        self, situation: Situation, valid_behaviors: Sequence[Atom]
+        self, situation: Situation, valid_behaviors: Sequence[Atom], greedy: bool = False
     ) -> dict[Atom, float]:
-        """The learner's current action distribution over the valid behaviors
-        (the schedule's mixture of π_ab, grounded uniformly, and ε-greedy Q_g)."""
-        c = self.interner.choices(situation, valid_behaviors)
-        n = len(c.behaviors)
-        out = [0.0] * n
-        w = 0.0
-        if self.config.use_abstract:
-            w = _ratio(self.config.kappa, self._visits.get(c.situation_id, 0))
-            for p, group in zip(self._pi(c), c.groups, strict=True):
-                if self.config.grounding == "uniform":
-                    for i in group:
-                        out[i] += w * p / len(group)
-                else:
-                    qs = [self._qg.get(c.keys[i], self.config.q_init) for i in group]
-                    best = [i for i, q in zip(group, qs, strict=True) if q == max(qs)]
-                    for i in best:
-                        out[i] += w * p / len(best)
-        qs = [self._qg.get(k, self.config.q_init) for k in c.keys]
-        best = [i for i, q in enumerate(qs) if q == max(qs)]
-        for i in range(n):
-            greedy = (1.0 - self._epsilon) / len(best) if i in best else 0.0
-            out[i] += (1.0 - w) * (self._epsilon / n + greedy)
-        return dict(zip(c.behaviors, out, strict=True))
+        """The distribution ``act`` draws from, over the valid behaviors."""
+        return self._policy(situation, valid_behaviors, greedy).probabilities()
 
-    # online learning ------------------------------------------------------
+    # --- 3. learning ------------------------------------------------------------
+
     def begin(self, situation: Situation, valid_behaviors: Sequence[Atom]) -> Atom:
         """Start a learning episode in ``situation``; returns the first behavior."""
         cfg = self.config
-        self._epsilon = max(cfg.epsilon_min, cfg.epsilon * cfg.epsilon_decay**self.episodes_done)
+        self.epsilon = max(cfg.epsilon_min, cfg.epsilon * cfg.epsilon_decay**self.episodes_done)
         self._trace = []
-        c = self.interner.choices(situation, valid_behaviors)
-        i = self._commit(c)
-        return c.behaviors[i]
+        return self._commit(situation, valid_behaviors)
 
-    def _commit(self, c: Choices) -> int:
-        i, from_abstract = self._choose(c, False)
-        sid = c.situation_id
-        visits = self._visits
-        visits[sid] = visits.get(sid, 0) + 1
-        self._current = (c, i)
-        self._trace.append((c.behaviors[i], from_abstract))
+    def _commit(self, s: Situation, valid: Sequence[Atom]) -> Atom:
+        self._meet(s, valid)
+        a, from_abstract = self._choose(s, valid, False)
+        self.n_ground[s] = self.n_ground.get(s, 0) + 1
+        self._current = (s, a)
+        self._trace.append((a, from_abstract))
         self.last_level = "abstract" if from_abstract else "ground"
-        return i
+        return a
 
     def observe(
         self,
@@ -360,52 +384,49 @@ class TwoLevelSarsa:
         Raises:
             RuntimeError: no episode is running (call :meth:`begin`).
         """
-        current = self._current
-        if current is None:
+        if self._current is None:
             raise RuntimeError("observe() before begin(): no episode is running")
-        c, i = current
+        s, a = self._current
         if terminated:
-            self._update(c, i, reward, None, 0)
+            self._update(s, a, reward, None)
             self._end()
             return None
         assert situation is not None and valid_behaviors is not None
-        c2 = self.interner.choices(situation, valid_behaviors)
         if truncated:
-            i2, _ = self._choose(c2, False)
-            self._update(c, i, reward, c2, i2)
+            self._meet(situation, valid_behaviors)
+            nxt, _ = self._choose(situation, valid_behaviors, False)
+            self._update(s, a, reward, (situation, nxt))
             self._end()
             return None
-        i2 = self._commit(c2)
-        self._update(c, i, reward, c2, i2)
-        return c2.behaviors[i2]
+        nxt = self._commit(situation, valid_behaviors)
+        self._update(s, a, reward, (situation, nxt))
+        return nxt
 
     def _end(self) -> None:
         self._current = None
         self.episodes_done += 1
 
-    def _update(self, c: Choices, i: int, r: float, c2: Choices | None, i2: int) -> None:
-        qg = self._qg
-        init = self._q_init
-        k = c.keys[i]
-        q = qg.get(k, init)
-        target = r if c2 is None else r + self._gamma * qg.get(c2.keys[i2], init)
-        qg[k] = q + self._alpha * (target - q)
-        if not self._use_abstract:
+    def _update(self, s: Situation, a: Atom, r: float, following: Key | None) -> None:
+        """SARSA on both levels; ``following`` is (s', a'), None at termination."""
+        cfg = self.config
+        target = r
+        if following is not None:
+            target += cfg.gamma * self._q_g(*following)
+        q = self._q_g(s, a)
+        self.q_ground[(s, a)] = q + cfg.alpha * (target - q)
+        if not cfg.use_abstract:
             return
-        qab = self._qab
-        init = self._q_abstract_init
-        ka = c.abstract_keys[c.abstract_of[i]]
-        qa = qab.get(ka, init)
-        if c2 is None:
-            target = r
-        else:
-            target = r + self._gamma * qab.get(c2.abstract_keys[c2.abstract_of[i2]], init)
-        qab[ka] = qa + self._alpha_abstract * (target - qa)
-        sigma = c.abstract_id
-        updates = self._ab_updates
-        updates[sigma] = updates.get(sigma, 0) + 1
+        sigma, alpha = self.phi(s), self.abstract_behavior_of(a, s)
+        target = r
+        if following is not None:
+            s2, a2 = following
+            target += cfg.gamma * self._q_ab(self.phi(s2), self.abstract_behavior_of(a2, s2))
+        q = self._q_ab(sigma, alpha)
+        self.q_abstract[(sigma, alpha)] = q + cfg.alpha_abstract * (target - q)
+        self.n_abstract[sigma] = self.n_abstract.get(sigma, 0) + 1
 
-    # episodes -------------------------------------------------------------
+    # --- 4. episodes --------------------------------------------------------------
+
     def learn(
         self,
         env: Any,
@@ -493,15 +514,17 @@ class TwoLevelSarsa:
         self, env: Any, seed: int, number: int, learning: bool, greedy: bool
     ) -> EpisodeRecord:
         obs, info = env.reset(seed=seed)
-        valid = _valid(env, obs, info)
-        if learning:
-            action: Atom | None = self.begin(obs, valid)
-        else:
-            self._trace = []
-            c = self.interner.choices(obs, valid)
-            i, level = self._choose(c, greedy)
-            action = c.behaviors[i]
-            self._trace.append((action, level))
+        self._trace = []
+
+        def next_action(obs: Any, info: Mapping[str, Any]) -> Atom:
+            valid = _valid(env, obs, info)
+            if learning and not self._trace:
+                return self.begin(obs, valid)
+            action, from_abstract = self._choose(obs, valid, greedy)
+            self._trace.append((action, from_abstract))
+            return action
+
+        action: Atom | None = next_action(obs, info)
         total = 0.0
         ticks = 0
         path = 0.0
@@ -513,18 +536,14 @@ class TwoLevelSarsa:
             total += float(reward)
             ticks += int(info.get("ticks", 0))
             path += float(info.get("path_length", 0.0))
-            done = terminated or truncated
-            valid = None if terminated else _valid(env, obs, info)
             if learning:
+                valid = None if terminated else _valid(env, obs, info)
                 action = self.observe(float(reward), obs, valid, terminated, truncated)
-            elif done:
+            elif terminated or truncated:
                 action = None
             else:
-                c = self.interner.choices(obs, valid)  # type: ignore[arg-type]
-                i, level = self._choose(c, greedy)
-                action = c.behaviors[i]
-                self._trace.append((action, level))
-        levels = "".join("a" if lv else "g" for _, lv in self._trace)
+                action = next_action(obs, info)
+        levels = "".join("a" if lv else "g" for _, lv in self._trace[:steps])
         n_abstract = levels.count("a")
         return EpisodeRecord(
             episode=number,
@@ -537,84 +556,58 @@ class TwoLevelSarsa:
             n_ground=len(levels) - n_abstract,
             seed=seed,
             truncated=bool(truncated and not terminated),
-            levels=levels[:steps],
+            levels=levels,
             actions=tuple(a for a, _ in self._trace[:steps]),
         )
 
-    # inspection and export ------------------------------------------------
+    # --- inspection and export ------------------------------------------------------
+
     def q_value(self, situation: Situation, behavior: Atom) -> float:
-        """Q_g(s, a) (the initial value when never updated)."""
-        sid = self.interner.find("situation", situation)
-        bid = self.interner.find("behavior", behavior)
-        if sid is None or bid is None:
-            return self.config.q_init
-        return self._qg.get(pack(sid, bid), self.config.q_init)
+        """Q_g(s, a); for a situation not met while learning, the initial value it
+        would get now."""
+        return self._q_g(situation, behavior)
 
     def q_abstract_value(self, situation: Situation, behavior: Atom) -> float:
-        """Q_ab(φ(s), α) for a ground (or abstract) situation and its behavior."""
-        sigma = self.interner.find("abstract_situation", abstract(situation))
-        alpha = self.interner.find("abstract_behavior", abstract_behavior(behavior, situation))
-        if sigma is None or alpha is None:
-            return self.config.q_abstract_init
-        return self._qab.get(pack(sigma, alpha), self.config.q_abstract_init)
+        """Q_ab(φ(s), α) for a ground situation and one of its behaviors."""
+        return self._q_ab(self.phi(situation), self.abstract_behavior_of(behavior, situation))
 
     def visits(self, situation: Situation) -> int:
         """n(s): how often the learner acted in ``situation`` while learning."""
-        sid = self.interner.find("situation", situation)
-        return 0 if sid is None else self._visits.get(sid, 0)
+        return self.n_ground.get(situation, 0)
 
     def q_abstract_table(self) -> dict[Situation, dict[Atom, float]]:
-        """Q_ab as ``{σ: {α: value}}`` over the updated or loaded pairs."""
+        """Q_ab as ``{σ: {α: value}}`` over the updated or loaded pairs, sorted by str."""
         out: dict[Situation, dict[Atom, float]] = {}
-        for key, value in self._qab.items():
-            sigma, alpha = self.interner.unpack(key)
-            row = out.setdefault(self.interner.abstract_situation(sigma), {})
-            row[self.interner.abstract_behavior(alpha)] = value
-        return {
-            s: dict(sorted(r.items(), key=lambda kv: str(kv[0])))
-            for s, r in sorted(out.items(), key=lambda kv: str(kv[0]))
-        }
+        for (sigma, alpha), value in sorted(self.q_abstract.items(), key=lambda kv: str(kv[0][1])):
+            out.setdefault(sigma, {})[alpha] = value
+        return dict(sorted(out.items(), key=lambda kv: str(kv[0])))
 
     def abstract_policy(self) -> AbstractPolicy:
         """π_ab as a table over every abstract situation met, each row over the
         abstract behaviors found valid there (a starting π_0 blended in as when
-        acting; its row is averaged over the ground situations of σ)."""
+        acting; its row is averaged over the ground situations of σ met)."""
         if not self.config.use_abstract:
             raise ConfigError("SarsaConfig.use_abstract = False: there is no abstract policy")
-        by_sigma: dict[int, list[Choices]] = {}
-        for c in self.interner.all_choices():
-            if c.abstract_behaviors:
-                by_sigma.setdefault(c.abstract_id, []).append(c)
+        priors: dict[Situation, list[dict[Atom, float]]] = {}
+        for (s, _), row in self._prior_rows.items():
+            if row is not None:
+                priors.setdefault(self.phi(s), []).append(row)
         table: dict[Situation, dict[Atom, float]] = {}
-        for sigma, group in by_sigma.items():
-            alphas = sorted({a for c in group for a in c.abstract_behaviors}, key=str)
-            keys = [pack(sigma, self.interner.abstract_behavior_id(a)) for a in alphas]
-            probs = self._learned_pi(keys)
-            prior = self._average_prior(group, alphas)
-            if prior is not None:
-                beta = _ratio(self.config.transfer_kappa, self._ab_updates.get(sigma, 0))
-                probs = [beta * r + (1.0 - beta) * p for r, p in zip(prior, probs, strict=True)]
-            table[self.interner.abstract_situation(sigma)] = dict(zip(alphas, probs, strict=True))
+        for sigma, found in self._met.items():
+            alphas = sorted(found, key=str)
+            rows = priors.get(sigma)
+            prior = None
+            if rows:
+                prior = {
+                    alpha: sum(r.get(alpha, 0.0) for r in rows) / len(rows) for alpha in alphas
+                }
+            table[sigma] = dict(zip(alphas, self._pi_ab(sigma, alphas, prior), strict=True))
         metadata = {
             "source": "TwoLevelSarsa",
             "episodes": self.episodes_done,
             "config": self.config.to_dict(),
         }
         return AbstractPolicy(table, metadata=metadata)
-
-    def _average_prior(self, group: list[Choices], alphas: list[Atom]) -> list[float] | None:
-        sums = dict.fromkeys(alphas, 0.0)
-        n = 0
-        for c in group:
-            row = self._prior_row(c)
-            if row is None:
-                continue
-            n += 1
-            for a, p in zip(c.abstract_behaviors, row, strict=True):
-                sums[a] += p
-        if n == 0:
-            return None
-        return [sums[a] / n for a in alphas]
 
     def save(
         self, policy_path: str | os.PathLike[str], q_abstract_path: str | os.PathLike[str]
@@ -626,13 +619,18 @@ class TwoLevelSarsa:
 
     @property
     def sizes(self) -> dict[str, int]:
-        """Entries of each table and interned values."""
-        return {"q_ground": len(self._qg), "q_abstract": len(self._qab), **self.interner.sizes}
+        """Entries of each table."""
+        return {
+            "q_ground": len(self.q_ground),
+            "q_abstract": len(self.q_abstract),
+            "situations": len(self.n_ground),
+            "abstract_situations": len(self._met),
+        }
 
     def __repr__(self) -> str:
         return (
             f"TwoLevelSarsa(episodes_done={self.episodes_done}, "
-            f"q_ground={len(self._qg)}, q_abstract={len(self._qab)})"
+            f"q_ground={len(self.q_ground)}, q_abstract={len(self.q_abstract)})"
         )
 
 
