@@ -16,6 +16,10 @@ Variables are named by rank: ``X``, ``Y``, ``Z``, ``U``, ``V``, ``W``, then
 ``X6``, ``X7`` and so on. Arguments that are already variables are renamed like
 constants, so ``abstract(abstract(s)) == abstract(s)``.
 
+This φ keeps one variable per term, so the number of terms of a kind is part of
+σ; :mod:`wrra.relational.roles` builds on it to give terms of one role one
+variable (the learner's default, ``SarsaConfig.abstraction``).
+
 >>> s = Situation.parse("inRoom(livingroom) ∧ nonTargetRoom(livingroom) ∧ "
 ...     "seeDoors() ∧ notAllDoorsVisited() ∧ seeNonVisitedDoor(d1) ∧ seeNextPlace(p2)")
 >>> for atom in abstract(s):

@@ -283,6 +283,8 @@ class TwoLevelSarsa:
         behaviors = tuple(sorted(set(valid), key=str))
         if not behaviors:
             raise ValueError(f"no valid behavior in {s}")
+        if not all(isinstance(a, Atom) for a in behaviors):
+            raise TypeError(f"valid behaviors are Atoms, got {list(behaviors)!r} in {s}")
         cfg = self.config
         n = len(behaviors)
         qg = [self._q_g(s, a) for a in behaviors]
