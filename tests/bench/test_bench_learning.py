@@ -105,3 +105,11 @@ def test_hand_written_houses_are_valid_and_solvable():
     assert (len(grid.rooms), len(grid.doors)) == (9, 12)
     for layout in (ranch, grid):
         assert math.isfinite(oracle_path_length(layout)) and oracle_path_length(layout) > 0
+
+
+def test_cli_ablation_rejects_an_unknown_variant(capsys):
+    from wrra.cli import main
+
+    assert main(["bench", "learning", "--ablation", "--variants", "default", "nope"]) == 2
+    err = capsys.readouterr().err
+    assert "unknown variant(s) ['nope']" in err and "renaming-phi" in err
