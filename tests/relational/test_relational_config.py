@@ -21,7 +21,7 @@ def test_defaults_are_valid_and_documented() -> None:
 def test_transfer_defaults_are_the_chosen_ingredients() -> None:
     config = SarsaConfig()
     assert (config.abstraction, config.ground_init, config.exploration) == (
-        "roles",
+        "renaming",
         "abstract",
         "abstract",
     )
@@ -40,7 +40,7 @@ def _field_doc(name: str) -> str:
 
 
 def test_dict_round_trip_with_infinite_kappa() -> None:
-    config = SarsaConfig(kappa=math.inf, seed=4, policy_form="epsilon_soft", abstraction="renaming")
+    config = SarsaConfig(kappa=math.inf, seed=4, policy_form="epsilon_soft", abstraction="roles")
     data = config.to_dict()
     assert data["kappa"] == "inf"
     assert SarsaConfig.from_dict(data) == config

@@ -18,7 +18,7 @@ from wrra.relational import (
     Situation,
     TwoLevelSarsa,
 )
-from wrra.relational.roles import abstract_roles
+from wrra.relational.sarsa import ABSTRACTIONS
 
 P = Situation.parse
 A = Atom.parse
@@ -153,14 +153,14 @@ def test_truncation_bootstraps_and_is_not_a_success() -> None:
 
 DOORS = P("inRoom(hall) ∧ seeNonVisitedDoor(d1) ∧ seeNonVisitedDoor(d2)")
 DOOR_VALID = [A("findDoor()"), A("goToDoor(d1)"), A("goToDoor(d2)")]
-#: φ(DOORS): the role φ gives the two unvisited doors one variable ...
-SIGMA_DOORS = P("inRoom(X) ∧ seeNonVisitedDoor(Y)")
-#: ... the renaming φ one each.
-SIGMA_DOORS_RENAMING = P("inRoom(X) ∧ seeNonVisitedDoor(Y) ∧ seeNonVisitedDoor(Z)")
+#: φ(DOORS): the renaming φ (the default) gives the two unvisited doors a variable each ...
+SIGMA_DOORS = P("inRoom(X) ∧ seeNonVisitedDoor(Y) ∧ seeNonVisitedDoor(Z)")
+#: ... the role φ one for both.
+SIGMA_DOORS_ROLES = P("inRoom(X) ∧ seeNonVisitedDoor(Y)")
 
 
 @pytest.mark.parametrize(
-    ("abstraction", "sigma"), [("roles", SIGMA_DOORS), ("renaming", SIGMA_DOORS_RENAMING)]
+    ("abstraction", "sigma"), [("roles", SIGMA_DOORS_ROLES), ("renaming", SIGMA_DOORS)]
 )
 def test_softmax_and_epsilon_soft_abstract_policies(abstraction: str, sigma: Situation) -> None:
     q = {sigma: {A("goToDoor(Y)"): 1.0, FIND: 0.0}}
@@ -399,6 +399,7 @@ def test_construction_errors() -> None:
     "config",
     [
         SarsaConfig(kappa=1.0, epsilon=0.3, seed=3),
+        SarsaConfig(kappa=1.0, epsilon=0.3, seed=3, abstraction="roles"),
         SarsaConfig(kappa=2.0, epsilon=0.5, exploration="uniform", grounding="ground_values"),
         SarsaConfig(kappa=1.0, policy_form="epsilon_soft", abstract_epsilon=0.3, seed=5),
     ],
@@ -406,8 +407,13 @@ def test_construction_errors() -> None:
 def test_probabilities_are_the_frequencies_of_act(config: SarsaConfig) -> None:
     s = P(f"{DOORS} ∧ seeVisitedDoor(d3) ∧ seeNextPlace(p4)")
     valid = [*DOOR_VALID, A("goToDoor(d3)"), A("goToNextPlace(p4)")]
-    start = AbstractPolicy({abstract_roles(s): {A("goToNextPlace(W)"): 0.6, FIND: 0.4}})
-    q = {abstract_roles(s): {A("goToDoor(Y)"): 1.0, A("goToDoor(Z)"): -1.0, FIND: 0.2}}
+    sigma = ABSTRACTIONS[config.abstraction][0](s)
+    door, place = (
+        sorted({a.args[0] for a in sigma.atoms if a.predicate == p})[0]
+        for p in ("seeNonVisitedDoor", "seeNextPlace")
+    )
+    start = AbstractPolicy({sigma: {Atom("goToNextPlace", (place,)): 0.6, FIND: 0.4}})
+    q = {sigma: {Atom("goToDoor", (door,)): 1.0, FIND: 0.2}}
     agent = TwoLevelSarsa(config, abstract_policy=start, q_abstract=q)
     agent.n_ground[s] = 1  # both levels act with visible weight
     agent.q_ground[(s, A("goToDoor(d2)"))] = 4.0  # a ground value apart from Q_ab
@@ -464,8 +470,8 @@ def test_a_policy_learned_with_one_door_applies_with_many(
 
 
 def test_a_policy_of_another_phi_is_refused(tmp_path: Path) -> None:
-    source = TwoLevelSarsa(SarsaConfig(abstraction="renaming"))
+    source = TwoLevelSarsa(SarsaConfig(abstraction="roles"))
     source.learn(chain_env(), 2, progress=False)
     source.save(tmp_path / "policy.json", tmp_path / "q.json")
-    with pytest.raises(ConfigError, match="learned with abstraction 'renaming'"):
+    with pytest.raises(ConfigError, match="learned with abstraction 'roles'"):
         TwoLevelSarsa.from_transfer(SarsaConfig(), tmp_path / "policy.json", tmp_path / "q.json")

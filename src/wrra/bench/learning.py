@@ -270,16 +270,16 @@ def run_learning_benchmark(
 
 # ---------------------------------------------------------------- the transfer study
 
-#: Each ingredient of the default learner against the rule it replaced; the
-#: ``before`` variant has all of them switched back.
+#: Each ingredient of the default learner switched back to the rule it replaced,
+#: and the role φ (not a default: see ``SarsaConfig.abstraction``) switched on;
+#: ``before`` has the three value and exploration rules switched back.
 ABLATION: dict[str, tuple[tuple[str, Any], ...]] = {
     "default": (),
-    "renaming-phi": (("abstraction", "renaming"),),
+    "roles-phi": (("abstraction", "roles"),),
     "optimistic-q-ab": (("q_abstract_init", 0.0),),
     "constant-ground-init": (("ground_init", "constant"),),
     "uniform-exploration": (("exploration", "uniform"),),
     "before": (
-        ("abstraction", "renaming"),
         ("q_abstract_init", 0.0),
         ("ground_init", "constant"),
         ("exploration", "uniform"),

@@ -18,7 +18,7 @@ constants, so ``abstract(abstract(s)) == abstract(s)``.
 
 This φ keeps one variable per term, so the number of terms of a kind is part of
 σ; :mod:`wrra.relational.roles` builds on it to give terms of one role one
-variable (the learner's default, ``SarsaConfig.abstraction``).
+variable (selected by ``SarsaConfig.abstraction``).
 
 >>> s = Situation.parse("inRoom(livingroom) ∧ nonTargetRoom(livingroom) ∧ "
 ...     "seeDoors() ∧ notAllDoorsVisited() ∧ seeNonVisitedDoor(d1) ∧ seeNextPlace(p2)")

@@ -89,15 +89,19 @@ class SarsaConfig:
     ``"uniform"`` among its valid groundings (the paper's random choice of a door),
     or ``"ground_values"``: the grounding with the highest Q_g (ties uniform)."""
 
-    abstraction: str = "roles"
-    """φ, the map from ground to abstract situations: ``"roles"``
-    (:mod:`wrra.relational.roles`: terms that play the same role become one
-    variable, so a situation with three terms of a kind in view abstracts as with
-    one, the paper's existential reading) or ``"renaming"``
+    abstraction: str = "renaming"
+    """φ, the map from ground to abstract situations: ``"renaming"``
     (:mod:`wrra.relational.abstraction`: one variable per term, situations equal
-    only up to renaming). Default ``"roles"``: with ``"renaming"`` every number of
-    doors in view is a different σ and nothing learned with two doors helps with
-    three, so π_ab learned on small houses is uniform in a hallway with nine."""
+    only up to renaming) or ``"roles"`` (:mod:`wrra.relational.roles`: terms that
+    play the same role become one variable, so a situation with three doors of a
+    kind in view abstracts as with one, the paper's existential reading, and π_ab
+    has a row for any number of doors). Default ``"renaming"``, because the
+    transfer study (``wrra bench learning --ablation``, 3 seeds) found the role φ
+    no better on held-out houses: with the other defaults, π_ab alone on 4 ``eval``
+    houses had SPL 0.65 (roles) against 0.66, transfer learning 0.68 against 0.73
+    in its first 5 episodes, and on the hand-written ranch π_ab alone 0.50 against
+    0.71. An unseen many-door σ under the renaming φ falls back to a uniform
+    choice, which explores; the role φ sends the robot to the nearest doors."""
 
     ground_init: str = "abstract"
     """Initial value of a ground pair (s, a), fixed for every valid a when the
