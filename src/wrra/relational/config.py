@@ -96,12 +96,13 @@ class SarsaConfig:
     play the same role become one variable, so a situation with three doors of a
     kind in view abstracts as with one, the paper's existential reading, and π_ab
     has a row for any number of doors). Default ``"renaming"``, because the
-    transfer study (``wrra bench learning --ablation``, 3 seeds) found the role φ
-    no better on held-out houses: with the other defaults, π_ab alone on 4 ``eval``
-    houses had SPL 0.65 (roles) against 0.66, transfer learning 0.68 against 0.73
-    in its first 5 episodes, and on the hand-written ranch π_ab alone 0.50 against
+    transfer study (``wrra bench learning --ablation``, 3 seeds, the other defaults
+    as here) found the role φ no better on held-out houses: on 20 ``eval`` houses
+    π_ab alone had success / SPL 0.97 / 0.63 with roles against 0.99 / 0.66, and
+    transfer learning SPL 0.65 against 0.70 in its first 5 episodes (0.82 both in
+    episodes 26–30); on the hand-written ranch π_ab alone had SPL 0.50 against
     0.71. An unseen many-door σ under the renaming φ falls back to a uniform
-    choice, which explores; the role φ sends the robot to the nearest doors."""
+    choice, which explores; the role φ sends the robot to the doors in view."""
 
     ground_init: str = "abstract"
     """Initial value of a ground pair (s, a), fixed for every valid a when the
@@ -111,14 +112,19 @@ class SarsaConfig:
     ``"abstract"``: a new house starts its ground table from what was transferred,
     so when the ground level takes over it acts as π_ab's best behaviors did
     instead of trying every untried pair first (Koga et al.'s use of the abstract
-    level to speed up the ground one). Without an abstract level, ``q_init``."""
+    level to speed up the ground one). Measured with the role φ (3 seeds, 4 ``eval`` houses):
+    transfer SPL 0.77 / 0.75 in episodes 6–15 against 0.66 / 0.66 with
+    ``"constant"``, and 0.89–1.00 against 0.60–0.86 per window on the 3 × 3 grid.
+    Without an abstract level, ``q_init``."""
 
     exploration: str = "abstract"
     """Where the ε-part of the ground level's ε-greedy choice draws from:
     ``"abstract"``, π_ab grounded (as the abstract level would act); or
     ``"uniform"`` over the valid behaviors. Default ``"abstract"``: exploration
     guided by the abstract policy (Koga et al.) tries behaviors that worked
-    elsewhere, not ones known to waste steps. Without an abstract level, uniform."""
+    elsewhere, not ones known to waste steps. Measured with the role φ (3 seeds): transfer SPL
+    0.91 against 0.86 in episodes 26–30 on 4 ``eval`` houses, worst 5-episode
+    success 0.80 against 0.67 on the ranch. Without an abstract level, uniform."""
 
     q_init: float = 0.0
     """Initial Q_g value of pairs that get no value from ``ground_init``. With −1
@@ -131,7 +137,10 @@ class SarsaConfig:
     abstract behaviors never tried over ones that worked. −5 is below the value
     of any behavior on a route to the target of a house the size of ours (about
     +3 to +9) and above a failed episode's (about −15 to −60), so an untried α is
-    still tried before one known to fail."""
+    still tried before one known to fail. Measured with the role φ (3 seeds), π_ab alone,
+    success / SPL: 0.95 / 0.65 against 0.88 / 0.56 with 0 on 4 ``eval`` houses,
+    1.00 / 0.98 against 0.63 / 0.55 on the grid, 0.93 / 0.50 against 0.57 / 0.35
+    on the ranch."""
 
     use_abstract: bool = True
     """False gives plain ground SARSA (no Q_ab, no π_ab), for comparison."""
