@@ -1,4 +1,4 @@
-"""Choosable φ: renaming classes and existential patterns with capped counts."""
+"""Choosable φ by name: renaming classes and role classes, through learners and files."""
 
 from __future__ import annotations
 
@@ -13,14 +13,13 @@ from hypothesis import strategies as st
 from wrra.errors import ConfigError, PolicyFormatError
 from wrra.navigation.vocabulary import PREDICATE_ARITY
 from wrra.relational import (
-    AbstractionError,
     AbstractPolicy,
     Atom,
     SarsaConfig,
     Situation,
     TwoLevelSarsa,
 )
-from wrra.relational.abstractions import ABSTRACTIONS, EXISTENTIAL, RENAMING, get_abstraction
+from wrra.relational.abstractions import ABSTRACTIONS, RENAMING, ROLES, get_abstraction
 
 P, A = Situation.parse, Atom.parse
 ROOM = "inRoom(hall) ∧ nonTargetRoom(hall) ∧ seeDoors() ∧ notAllDoorsVisited()"
@@ -32,41 +31,14 @@ def doors(unvisited: int, visited: int = 0) -> Situation:
     return P(" ∧ ".join([ROOM, *atoms]))
 
 
-def test_existential_patterns_ignore_how_many_doors_are_in_view() -> None:
-    sigmas = {EXISTENTIAL.abstract(doors(n, m)) for n in (1, 2, 3, 9) for m in (1, 4)}
-    assert sigmas == {EXISTENTIAL.abstract(doors(1, 1))}
-    assert str(EXISTENTIAL.abstract(doors(9, 4))) == (
-        "inRoom(X) ∧ nonTargetRoom(X) ∧ seeDoors() ∧ notAllDoorsVisited() ∧ "
-        "seeNonVisitedDoor(Y) ∧ seeVisitedDoor(Z)"
-    )
-    assert EXISTENTIAL.abstract(doors(2)) != EXISTENTIAL.abstract(doors(2, 1))
+def test_the_registry_selects_each_phi_by_name() -> None:
+    assert get_abstraction("roles") is ROLES and get_abstraction("renaming") is RENAMING
     assert len({RENAMING.abstract(doors(n)) for n in (1, 2, 3)}) == 3
-
-
-def test_capped_counts_tell_one_from_several() -> None:
-    capped2 = get_abstraction("capped2")
-    assert capped2.abstract(doors(2)) == capped2.abstract(doors(9))
-    assert capped2.abstract(doors(1)) != capped2.abstract(doors(2))
-
-
-def test_every_door_of_a_kind_grounds_the_same_abstract_behavior() -> None:
-    s = doors(3, 2)
-    alpha = EXISTENTIAL.abstract_behavior(A("goToDoor(n2)"), s)
-    assert alpha == A("goToDoor(Y)")
-    assert EXISTENTIAL.grounding(alpha, s) == tuple(A(f"goToDoor(n{i})") for i in range(3))
-    beta = EXISTENTIAL.abstract_behavior(A("goToDoor(v1)"), s)
-    assert EXISTENTIAL.grounding(beta, s) == (A("goToDoor(v0)"), A("goToDoor(v1)"))
-    outside = EXISTENTIAL.abstract_behavior(A("goToNextPlace(p9)"), s)
-    assert EXISTENTIAL.grounding(outside, s) == ()
-
-
-def test_atoms_of_several_arguments_are_refused() -> None:
-    with pytest.raises(AbstractionError, match="at most one argument"):
-        EXISTENTIAL.abstract(P("conn(a, b)"))
+    assert len({ROLES.abstract(doors(n, m)) for n in (1, 2, 3, 9) for m in (1, 4)}) == 1
 
 
 def test_unknown_names() -> None:
-    with pytest.raises(ValueError, match="known: renaming, existential, capped2"):
+    with pytest.raises(ValueError, match="known: renaming, roles"):
         get_abstraction("counting")
     with pytest.raises(ConfigError, match="abstraction"):
         SarsaConfig(abstraction="counting")
@@ -109,13 +81,13 @@ def test_invariant_under_renaming_and_grounding_is_sound(
         assert phi.abstract_behavior(g, s) == alpha
 
 
-def test_a_learner_on_existential_patterns_knows_rooms_with_more_doors(tmp_path: Path) -> None:
-    config = SarsaConfig(seed=0, abstraction="existential")
+def test_a_learner_on_role_classes_knows_rooms_with_more_doors(tmp_path: Path) -> None:
+    config = SarsaConfig(seed=0, abstraction="roles")
     agent = TwoLevelSarsa(config)
     agent.learn(house_env("c1", "c2", "p1"), 60, progress=False)
     agent.save(tmp_path / "policy.json", tmp_path / "q.json")
     policy = AbstractPolicy.load(tmp_path / "policy.json")
-    assert policy.abstraction is EXISTENTIAL
+    assert policy.abstraction is ROLES
     # The source room had one unvisited and one visited door; three and two are known too.
     s = P(
         f"{ROOM} ∧ seeNonVisitedDoor(k1) ∧ seeNonVisitedDoor(k2) ∧ seeNonVisitedDoor(k3)"
@@ -130,7 +102,7 @@ def test_a_learner_on_existential_patterns_knows_rooms_with_more_doors(tmp_path:
     renaming.learn(house_env("c1", "c2", "p1"), 60, progress=False)
     assert renaming.abstract_policy().row(s) is None
     # Q_ab of one φ does not start a learner of another.
-    with pytest.raises(ConfigError, match="'existential' abstraction"):
+    with pytest.raises(ConfigError, match="'roles' abstraction"):
         TwoLevelSarsa.from_transfer(SarsaConfig(), tmp_path / "policy.json", tmp_path / "q.json")
     TwoLevelSarsa.from_transfer(config, tmp_path / "policy.json", tmp_path / "q.json")
 

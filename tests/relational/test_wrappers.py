@@ -136,8 +136,8 @@ def test_gymnasium_check_env_passes_on_the_flat_wrapper():
     check_env(FlatFeatures(gymnasium.make("wrra/PaperHouse-v0").unwrapped), skip_render_check=True)
 
 
-def test_abstract_wrapper_with_existential_patterns():
-    env = AbstractSituations(two_door_env(), vocabulary=NAVIGATION, abstraction="existential")
+def test_abstract_wrapper_with_role_classes():
+    env = AbstractSituations(two_door_env(), vocabulary=NAVIGATION, abstraction="roles")
     obs, info = env.reset(seed=0)
     assert obs == S(
         "inRoom(X) ∧ nonTargetRoom(X) ∧ seeDoors() ∧ notAllDoorsVisited() ∧ seeNonVisitedDoor(Y)"

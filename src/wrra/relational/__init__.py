@@ -19,10 +19,9 @@ from wrra.relational.abstraction import (
 )
 from wrra.relational.abstractions import (
     ABSTRACTIONS,
-    EXISTENTIAL,
     RENAMING,
+    ROLES,
     Abstraction,
-    CappedCounts,
     get_abstraction,
 )
 from wrra.relational.config import SarsaConfig
@@ -45,17 +44,16 @@ from wrra.relational.wrappers import AbstractSituations
 
 __all__ = [
     "ABSTRACTIONS",
-    "EXISTENTIAL",
     "MAX_LINKED_TERMS",
     "MAX_TERMS",
     "RENAMING",
+    "ROLES",
     "AbstractPolicy",
     "AbstractSituations",
     "Abstraction",
     "AbstractionError",
     "Atom",
     "BehaviorSpace",
-    "CappedCounts",
     "Decision",
     "EpisodeRecord",
     "Policy",

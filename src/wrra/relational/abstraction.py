@@ -22,6 +22,10 @@ Situations with more than :data:`MAX_TERMS` terms (:data:`MAX_LINKED_TERMS` when
 atom has several arguments) are refused with :class:`AbstractionError`, so that no
 input makes φ run for minutes.
 
+This φ keeps one variable per term, so the number of terms of a kind is part of
+σ; :mod:`wrra.relational.roles` builds on it to give terms of one role one
+variable (``SarsaConfig.abstraction = "roles"``, :mod:`wrra.relational.abstractions`).
+
 >>> s = Situation.parse("on(a, b) ∧ on(b, c) ∧ clear(a) ∧ ontable(c)")
 >>> print(abstract(s))
 clear(X) ∧ on(X, Y) ∧ on(Y, Z) ∧ ontable(Z)

@@ -10,10 +10,19 @@ from typing import Any
 from wrra.errors import ConfigError
 from wrra.relational.abstractions import ABSTRACTIONS
 
-__all__ = ["GROUNDING_RULES", "POLICY_FORMS", "SarsaConfig"]
+__all__ = [
+    "ABSTRACTIONS",
+    "EXPLORATION_RULES",
+    "GROUNDING_RULES",
+    "GROUND_INIT_RULES",
+    "POLICY_FORMS",
+    "SarsaConfig",
+]
 
 POLICY_FORMS = ("softmax", "epsilon_soft")
 GROUNDING_RULES = ("uniform", "ground_values")
+GROUND_INIT_RULES = ("abstract", "constant")
+EXPLORATION_RULES = ("abstract", "uniform")
 
 
 @dataclass(frozen=True)
@@ -80,21 +89,62 @@ class SarsaConfig:
     ``"uniform"`` among its valid groundings (the paper's random choice of a door),
     or ``"ground_values"``: the grounding with the highest Q_g (ties uniform)."""
 
-    q_init: float = 0.0
-    """Initial Q_g value of unseen pairs. With negative step rewards, 0 is
-    optimistic and drives ground exploration."""
+    abstraction: str = "renaming"
+    """φ, the map from ground to abstract situations, by name in
+    :data:`~wrra.relational.abstractions.ABSTRACTIONS`: ``"renaming"``
+    (:mod:`wrra.relational.abstraction`: one variable per term, situations equal
+    only up to renaming) or ``"roles"`` (:mod:`wrra.relational.roles`: terms that
+    play the same role become one variable, so a situation with three doors of a
+    kind in view abstracts as with one, the paper's existential reading, and π_ab
+    has a row for any number of doors). Default ``"renaming"``, because the
+    transfer study (``wrra bench learning --ablation``, 3 seeds, the other defaults
+    as here) found the role φ no better on held-out houses: on 20 ``eval`` houses
+    π_ab alone had success / SPL 0.97 / 0.63 with roles against 0.99 / 0.66, and
+    transfer learning SPL 0.65 against 0.70 in its first 5 episodes (0.82 both in
+    episodes 26–30); on the hand-written ranch π_ab alone had SPL 0.50 against
+    0.71. An unseen many-door σ under the renaming φ falls back to a uniform
+    choice, which explores; the role φ sends the robot to the doors in view."""
 
-    q_abstract_init: float = 0.0
-    """Initial Q_ab value of unseen pairs."""
+    ground_init: str = "abstract"
+    """Initial value of a ground pair (s, a), fixed for every valid a when the
+    learner first acts in s while learning: ``"abstract"``, Q_ab(φ(s), α) of its
+    abstract pair at that time when that has a value (learned, or transferred),
+    else ``q_init``; or ``"constant"``, always ``q_init``. Default
+    ``"abstract"``: a new house starts its ground table from what was transferred,
+    so when the ground level takes over it acts as π_ab's best behaviors did
+    instead of trying every untried pair first (Koga et al.'s use of the abstract
+    level to speed up the ground one). Measured with the role φ (3 seeds, 4 ``eval`` houses):
+    transfer SPL 0.77 / 0.75 in episodes 6–15 against 0.66 / 0.66 with
+    ``"constant"``, and 0.89–1.00 against 0.60–0.86 per window on the 3 × 3 grid.
+    Without an abstract level, ``q_init``."""
+
+    exploration: str = "abstract"
+    """Where the ε-part of the ground level's ε-greedy choice draws from:
+    ``"abstract"``, π_ab grounded (as the abstract level would act); or
+    ``"uniform"`` over the valid behaviors. Default ``"abstract"``: exploration
+    guided by the abstract policy (Koga et al.) tries behaviors that worked
+    elsewhere, not ones known to waste steps. Measured with the role φ (3 seeds): transfer SPL
+    0.91 against 0.86 in episodes 26–30 on 4 ``eval`` houses, worst 5-episode
+    success 0.80 against 0.67 on the ranch. Without an abstract level, uniform."""
+
+    q_init: float = 0.0
+    """Initial Q_g value of pairs that get no value from ``ground_init``. With −1
+    per behavior, 0 is optimistic and drives ground exploration; kept at 0 so
+    ground SARSA alone (``use_abstract=False``) explores as before."""
+
+    q_abstract_init: float = -5.0
+    """Initial Q_ab value of unseen pairs. Not 0: against −1 per behavior, 0 is
+    optimistic, so π_ab (a softmax of Q_ab) and the exported policy favoured
+    abstract behaviors never tried over ones that worked. −5 is below the value
+    of any behavior on a route to the target of a house the size of ours (about
+    +3 to +9) and above a failed episode's (about −15 to −60), so an untried α is
+    still tried before one known to fail. Measured with the role φ (3 seeds), π_ab alone,
+    success / SPL: 0.95 / 0.65 against 0.88 / 0.56 with 0 on 4 ``eval`` houses,
+    1.00 / 0.98 against 0.63 / 0.55 on the grid, 0.93 / 0.50 against 0.57 / 0.35
+    on the ranch."""
 
     use_abstract: bool = True
     """False gives plain ground SARSA (no Q_ab, no π_ab), for comparison."""
-
-    abstraction: str = "renaming"
-    """φ of the abstract level (:mod:`wrra.relational.abstractions`): ``"renaming"``
-    (σ up to renaming: each number of doors in view is its own σ), ``"existential"``
-    (which kinds of terms exist, as the paper's rules read) or ``"capped2"`` (also
-    one or several). The renaming classes are the default, as learned so far."""
 
     seed: int = 0
     """Seed of the learner's generator and the base of the env reset seeds (episode
@@ -131,10 +181,14 @@ class SarsaConfig:
         in_range("abstract_epsilon", 0.0, 1.0)
         if self.policy_form not in POLICY_FORMS:
             raise fail("policy_form", f"expected one of {', '.join(POLICY_FORMS)}")
-        if self.abstraction not in ABSTRACTIONS:
-            raise fail("abstraction", f"expected one of {', '.join(ABSTRACTIONS)}")
-        if self.grounding not in GROUNDING_RULES:
-            raise fail("grounding", f"expected one of {', '.join(GROUNDING_RULES)}")
+        for name, allowed in (
+            ("grounding", GROUNDING_RULES),
+            ("abstraction", tuple(ABSTRACTIONS)),
+            ("ground_init", GROUND_INIT_RULES),
+            ("exploration", EXPLORATION_RULES),
+        ):
+            if getattr(self, name) not in allowed:
+                raise fail(name, f"expected one of {', '.join(allowed)}")
         if not (0.0 < self.temperature < math.inf):
             raise fail("temperature", "must be positive and finite")
         for name in ("kappa", "transfer_kappa"):

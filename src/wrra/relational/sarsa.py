@@ -8,29 +8,33 @@ A stochastic abstract policy π_ab(σ, α) = P(α | σ) is derived from Q_ab; ac
 it samples α and grounds it, a = grounding(α, s). A transferred π_ab starts the
 learner in a new house with an empty ground table.
 
-Our choices, where the papers leave details open (all in :class:`SarsaConfig`):
+The module reads top to bottom as the algorithm runs:
 
-- π_ab is a softmax or an ε-soft distribution over the abstract behaviors valid in
-  s (those with a valid grounding); invalid ones get no mass.
-- Level mixing: in s visited n(s) times while learning, π_ab acts with probability
-  kappa / (kappa + n(s)), else Q_g acts ε-greedily. The executed action updates
-  both tables whichever level chose it.
-- A starting abstract policy π_0 (transferred, or the paper's rules) is blended
-  with the learned one: π_ab = β·π_0 + (1 − β)·π_Q, β = transfer_kappa /
-  (transfer_kappa + m(σ)), m(σ) counting abstract updates at σ in this learner.
-- Grounding is uniform among the valid groundings or by the best Q_g.
-- Greedy acting (``act(..., greedy=True)``, ``evaluate``) uses π_ab's most likely
-  α when kappa / (kappa + n(s)) >= 1/2, else argmax Q_g; ties share the mass.
-- Truncation bootstraps from the action the policy would take next (a time limit
-  is not a terminal state); termination does not bootstrap.
-- ε decays per episode; every draw uses the learner's seeded generator over
-  behaviors sorted by str.
+1. φ (``SarsaConfig.abstraction``, :mod:`wrra.relational.abstractions`): the
+   renaming abstraction, or the role one, where terms of one role share a variable.
+2. ``_policy(s, valid)``: the learner's whole acting rule, as two distributions
+   over the valid ground behaviors and the probability of using the first:
+   - the abstract level, with probability w = kappa / (kappa + n(s)), n(s) the
+     times the learner acted in s while learning: π_ab(σ, α), a softmax or ε-soft
+     of Q_ab over the abstract behaviors valid in s, blended with a starting
+     policy π_0 as β·π_0 + (1 − β)·π_Q with β = transfer_kappa / (transfer_kappa
+     + m(σ)), m(σ) the abstract updates at σ; α grounded uniformly or by Q_g;
+   - the ground level otherwise: ε-greedy on Q_g, its ε-part drawn from π_ab
+     grounded (or uniformly, ``exploration``).
+   ``act`` samples from it (level first, then behavior), ``probabilities`` returns
+   the mixture, and greedy acting is the same function with ε = 0, π_ab's most
+   likely α and the level of larger weight (ties at random).
+3. ``observe``: the SARSA updates of both tables. The ground pairs of a situation
+   get their initial values when the learner first acts there while learning:
+   their abstract pairs' values at that time (``ground_init``). Truncation
+   bootstraps from the action the policy would take next (a time limit is not a
+   terminal state); termination does not bootstrap. ε decays per episode.
+4. Episodes (``learn``, ``evaluate``), inspection and export. :meth:`~TwoLevelSarsa.save`
+   writes π_ab and Q_ab with one shared ``run_id``, and
+   :meth:`~TwoLevelSarsa.from_transfer` refuses a pair whose ids differ.
 
-The module reads top to bottom: the tables are plain dicts keyed by (situation,
-behavior); :meth:`TwoLevelSarsa.decide` is the one policy function, which acting
-(:meth:`~TwoLevelSarsa.act`, learning) samples from and
-:meth:`~TwoLevelSarsa.probabilities` reports; then the SARSA update, the episode
-loop and the export of π_ab and Q_ab.
+All randomness comes from the learner's seeded generator; behaviors are sorted by
+str before any draw.
 """
 
 from __future__ import annotations
@@ -40,7 +44,6 @@ import os
 import uuid
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -48,7 +51,7 @@ import numpy as np
 from wrra.errors import ConfigError, PolicyFormatError
 from wrra.relational.abstractions import Abstraction, get_abstraction
 from wrra.relational.config import SarsaConfig
-from wrra.relational.logic import Atom, Situation, on_order_change
+from wrra.relational.logic import Atom, Situation
 from wrra.relational.policy import (
     RUN_ID,
     AbstractPolicy,
@@ -64,44 +67,6 @@ from wrra.relational.vocabulary import Vocabulary
 __all__ = ["Decision", "TwoLevelSarsa"]
 
 Key = tuple[Situation, Atom]
-Distribution = dict[Atom, float]
-
-
-# ---------------------------------------------------------------------------
-# what a situation offers, computed once per (situation, valid behaviors)
-
-
-@dataclass(frozen=True, slots=True)
-class _Options:
-    """The valid behaviors of s (sorted by str), σ = φ(s) and the valid abstract
-    behaviors, each with its valid groundings."""
-
-    sigma: Situation
-    behaviors: tuple[Atom, ...]
-    groups: dict[Atom, tuple[Atom, ...]]  # α -> its valid groundings, α sorted by str
-    abstract_of: dict[Atom, Atom]  # a -> α
-
-
-@lru_cache(maxsize=65536)
-def _options(situation: Situation, valid: tuple[Atom, ...], phi: Abstraction) -> _Options:
-    if not isinstance(situation, Situation):
-        raise TypeError(f"expected a Situation, got {type(situation).__name__}")
-    for b in valid:
-        if not isinstance(b, Atom):
-            raise TypeError(f"valid behaviors are Atoms, got {b!r} in {situation}")
-    if not valid:
-        raise ValueError(f"no valid behavior in {situation}")
-    behaviors = tuple(sorted(set(valid), key=str))
-    groups: dict[Atom, list[Atom]] = {}
-    for b in behaviors:
-        groups.setdefault(phi.abstract_behavior(b, situation), []).append(b)
-    ordered = {a: tuple(groups[a]) for a in sorted(groups, key=str)}
-    abstract_of = {b: alpha for alpha, members in ordered.items() for b in members}
-    return _Options(phi.abstract(situation), behaviors, ordered, abstract_of)
-
-
-# σ depends on the declared predicate order; a newly declared order voids the cache.
-on_order_change(_options.cache_clear)
 
 
 def _ratio(kappa: float, n: int) -> float:
@@ -113,51 +78,31 @@ def _ratio(kappa: float, n: int) -> float:
     return kappa / (kappa + n)
 
 
-def _uniform_over_best(values: Mapping[Atom, float]) -> Distribution:
-    best = max(values.values())
-    share = 1.0 / sum(v == best for v in values.values())
-    return {a: (share if v == best else 0.0) for a, v in values.items()}
-
-
-# ---------------------------------------------------------------------------
-# the policy at one situation
+def _argmax_share(values: Sequence[float]) -> list[float]:
+    """1 on the maximum of ``values``, shared among ties."""
+    top = max(values)
+    ties = sum(v == top for v in values)
+    return [1.0 / ties if v == top else 0.0 for v in values]
 
 
 @dataclass(frozen=True, slots=True)
 class Decision:
-    """How the learner acts in one situation: with probability ``abstract_weight``
-    π_ab chooses (``from_abstract``, over ground behaviors: α's probability split
-    over its groundings), else Q_g does (``from_ground``).
+    """What the learner does in one situation: with probability ``abstract_weight``
+    the abstract level acts and draws from ``abstract``, else the ground level
+    draws from ``ground``; both are over ``behaviors`` (sorted by str)."""
 
-    Both distributions are over the valid behaviors, sorted by str.
-    """
-
+    behaviors: tuple[Atom, ...]
     abstract_weight: float
-    from_abstract: Distribution
-    from_ground: Distribution
+    abstract: tuple[float, ...]
+    ground: tuple[float, ...]
 
-    def probabilities(self) -> Distribution:
-        """The mixture: P(a | s)."""
+    def probabilities(self) -> dict[Atom, float]:
+        """P(a | s) = w·P_ab(a) + (1 − w)·P_g(a)."""
         w = self.abstract_weight
         return {
-            a: w * self.from_abstract.get(a, 0.0) + (1.0 - w) * p
-            for a, p in self.from_ground.items()
+            b: w * pa + (1.0 - w) * pg
+            for b, pa, pg in zip(self.behaviors, self.abstract, self.ground, strict=True)
         }
-
-
-def _draw(distribution: Distribution, u: float) -> Atom:
-    """The behavior at ``u`` in [0, 1) of the cumulative distribution (str order)."""
-    total = 0.0
-    last = None
-    for behavior, p in distribution.items():
-        if p <= 0.0:
-            continue
-        total += p
-        last = behavior
-        if u < total:
-            return behavior
-    assert last is not None
-    return last  # rounding left u just above the total
 
 
 class TwoLevelSarsa:
@@ -168,9 +113,10 @@ class TwoLevelSarsa:
         abstract_policy: a starting abstract policy π_0 (an :class:`AbstractPolicy`
             loaded from a source task, or a :class:`RulePolicy` such as the paper's
             rules); blended with the learned π_ab as described in the module
-            docstring.
+            docstring. Its φ may differ from the learner's: its probabilities of the
+            ground behaviors are summed over each abstract behavior's groundings.
         q_abstract: a starting Q_ab ``{σ: {α: value}}`` (e.g. from
-            ``load_q_abstract``).
+            ``load_q_abstract``), keyed with the configured φ.
 
     Raises:
         ConfigError: a starting abstract policy or Q_ab with ``use_abstract=False``.
@@ -203,29 +149,24 @@ class TwoLevelSarsa:
             raise TypeError(
                 f"abstract_policy needs abstract_probabilities(); got {abstract_policy!r}"
             )
-        self.q_ground: dict[Key, float] = {}
-        """Q_g(s, a) of the pairs updated so far (others are ``config.q_init``)."""
-        self.q_abstract: dict[Key, float] = {}
-        """Q_ab(σ, α) of the pairs updated or loaded (others are ``q_abstract_init``)."""
-        self.n_visits: dict[Situation, int] = {}
-        """n(s): actions chosen in s while learning."""
-        self.n_abstract_updates: dict[Situation, int] = {}
-        """m(σ): updates of Q_ab at σ in this learner."""
+        self.phi: Abstraction = get_abstraction(config.abstraction)  # φ of the abstract level
+        self.q_ground: dict[Key, float] = {}  # Q_g(s, a) of the situations met while learning
+        self.q_abstract: dict[Key, float] = {}  # Q_ab(σ, α), updated or loaded
+        self.n_ground: dict[Situation, int] = {}  # n(s): times acted in s while learning
+        self.n_abstract: dict[Situation, int] = {}  # m(σ): abstract updates at σ
         self.prior = abstract_policy
-        self.phi: Abstraction = get_abstraction(config.abstraction)
-        """φ of the abstract level (``config.abstraction``)."""
-        self._prior_rows: dict[tuple[Situation, tuple[Atom, ...]], Distribution | None] = {}
-        self._met: dict[tuple[Situation, tuple[Atom, ...]], None] = {}  # ordered set
-        self._rng = np.random.default_rng(config.seed)
-        self._epsilon = config.epsilon
-        self._current: tuple[Situation, _Options, Atom] | None = None
-        self._trace: list[tuple[Atom, bool]] = []
+        # π_0's row per (s, valid behaviors), normalized over the valid α; None: no opinion.
+        self._prior_rows: dict[tuple[Situation, tuple[Atom, ...]], dict[Atom, float] | None] = {}
+        self._met: dict[Situation, set[Atom]] = {}  # σ -> abstract behaviors found valid
+        self.rng = np.random.default_rng(config.seed)
+        self.epsilon = config.epsilon
         self.episodes_done = 0
         self.last_level: str | None = None
+        self._current: tuple[Situation, Atom] | None = None  # (s_t, a_t) of the episode
+        self._trace: list[tuple[Atom, bool]] = []  # (behavior, chosen by π_ab)
         if q_abstract:
             self._load_q_abstract(q_abstract)
 
-    # construction ---------------------------------------------------------
     @classmethod
     def from_transfer(
         cls,
@@ -250,6 +191,7 @@ class TwoLevelSarsa:
         Raises:
             FileNotFoundError: a missing file.
             PolicyFormatError: a malformed file, or files of different runs.
+            ConfigError: a Q_ab over another φ than ``config``'s.
         """
         policy = AbstractPolicy.load(policy_path, vocabulary=vocabulary)
         q_ab = None
@@ -263,6 +205,7 @@ class TwoLevelSarsa:
                     "saved together"
                 )
             wanted = (config or SarsaConfig()).abstraction
+            # Files written before φ was selectable used the renaming φ.
             found = q_meta.get("abstraction", "renaming")
             if found != wanted:
                 raise ConfigError(
@@ -279,122 +222,134 @@ class TwoLevelSarsa:
             for alpha, value in row.items():
                 if not math.isfinite(value):
                     raise fail(f"{sigma}: value of {alpha} is {value!r}")
-                self.q_abstract[sigma, alpha] = value
+                self.q_abstract[(sigma, alpha)] = value
 
-    # the policy -----------------------------------------------------------
-    def _prior_row(self, situation: Situation, options: _Options) -> Distribution | None:
-        """π_0 over the valid abstract behaviors, or None where π_0 has no opinion.
+    # --- 2. the policy ----------------------------------------------------------
 
-        π_0's probabilities of the ground behaviors are summed over each abstract
-        behavior's groundings, so π_0 may use another φ than this learner.
-        """
-        key = (situation, options.behaviors)
+    def _q_ab(self, sigma: Situation, alpha: Atom) -> float:
+        return self.q_abstract.get((sigma, alpha), self.config.q_abstract_init)
+
+    def _initial_q_g(self, s: Situation, a: Atom) -> float:
+        cfg = self.config
+        if cfg.use_abstract and cfg.ground_init == "abstract":
+            key = (self.phi.abstract(s), self.phi.abstract_behavior(a, s))
+            return self.q_abstract.get(key, cfg.q_init)
+        return cfg.q_init
+
+    def _q_g(self, s: Situation, a: Atom) -> float:
+        value = self.q_ground.get((s, a))
+        return self._initial_q_g(s, a) if value is None else value
+
+    def _meet(self, s: Situation, valid: Sequence[Atom]) -> None:
+        """Fix the initial Q_g of every valid pair of ``s`` the first time the
+        learner acts there while learning. All at once, so the groundings of one α
+        start equal and one failing does not drag its untried siblings down."""
+        for a in valid:
+            if (s, a) not in self.q_ground:
+                self.q_ground[(s, a)] = self._initial_q_g(s, a)
+
+    def _prior_row(self, s: Situation, behaviors: tuple[Atom, ...]) -> dict[Atom, float] | None:
+        """π_0 over the valid abstract behaviors of ``s``, or None where π_0 has no
+        opinion. π_0's probabilities of the ground behaviors are summed over each
+        abstract behavior's groundings, so π_0 may use another φ than the learner."""
+        key = (s, behaviors)
         if key not in self._prior_rows:
             row = None
             prior = self.prior
-            if prior is not None and prior.abstract_probabilities(situation, options.behaviors):
-                ground = prior.probabilities(situation, options.behaviors)
-                mass = {
-                    alpha: sum(float(ground.get(a, 0.0)) for a in group)
-                    for alpha, group in options.groups.items()
-                }
+            if prior is not None and prior.abstract_probabilities(s, behaviors):
+                ground = prior.probabilities(s, behaviors)  # type: ignore[attr-defined]
+                mass: dict[Atom, float] = {}
+                for a in behaviors:
+                    alpha = self.phi.abstract_behavior(a, s)
+                    mass[alpha] = mass.get(alpha, 0.0) + float(ground.get(a, 0.0))
                 total = sum(mass.values())
-                row = {a: p / total for a, p in mass.items()} if total > 0 else None
+                row = {alpha: p / total for alpha, p in mass.items()} if total > 0 else None
             self._prior_rows[key] = row
         return self._prior_rows[key]
 
-    def _learned_pi(self, sigma: Situation, alphas: Sequence[Atom]) -> Distribution:
-        """π_Q(σ, ·) from Q_ab: softmax or ε-soft over ``alphas``."""
+    def _pi_ab(
+        self, sigma: Situation, alphas: Sequence[Atom], prior: Mapping[Atom, float] | None
+    ) -> list[float]:
+        """π_ab(σ, ·) over ``alphas``: the learned softmax or ε-soft of Q_ab, blended
+        with the starting policy's row when there is one."""
         cfg = self.config
-        qs = {a: self.q_abstract.get((sigma, a), cfg.q_abstract_init) for a in alphas}
-        top = max(qs.values())
+        qs = [self._q_ab(sigma, alpha) for alpha in alphas]
         if cfg.policy_form == "softmax":
-            e = {a: math.exp((q - top) / cfg.temperature) for a, q in qs.items()}
-            total = sum(e.values())
-            return {a: x / total for a, x in e.items()}
-        n_top = sum(q == top for q in qs.values())
-        base = cfg.abstract_epsilon / len(qs)
-        return {
-            a: base + (1.0 - cfg.abstract_epsilon) / n_top if q == top else base
-            for a, q in qs.items()
-        }
-
-    def abstract_pi(self, situation: Situation, valid_behaviors: Sequence[Atom]) -> Distribution:
-        """π_ab(φ(s), ·) over the valid abstract behaviors: π_Q blended with π_0."""
-        options = _options(situation, tuple(valid_behaviors), self.phi)
-        pi = self._learned_pi(options.sigma, list(options.groups))
-        prior = self._prior_row(situation, options)
+            top = max(qs)
+            weights = [math.exp((q - top) / cfg.temperature) for q in qs]
+            total = sum(weights)
+            probs = [x / total for x in weights]
+        else:
+            eps = cfg.abstract_epsilon
+            probs = [eps / len(qs) + (1.0 - eps) * g for g in _argmax_share(qs)]
         if prior is not None:
-            m = self.n_abstract_updates.get(options.sigma, 0)
-            beta = _ratio(self.config.transfer_kappa, m)
-            pi = {a: beta * prior[a] + (1.0 - beta) * p for a, p in pi.items()}
-        return pi
+            beta = _ratio(cfg.transfer_kappa, self.n_abstract.get(sigma, 0))
+            probs = [
+                beta * prior.get(alpha, 0.0) + (1.0 - beta) * p
+                for alpha, p in zip(alphas, probs, strict=True)
+            ]
+        return probs
 
-    def decide(
-        self, situation: Situation, valid_behaviors: Sequence[Atom], greedy: bool = False
-    ) -> Decision:
-        """The policy in ``situation``: which level acts how often, and how each acts.
-
-        Acting samples from it, :meth:`probabilities` reports its mixture.
-
-        Raises:
-            ValueError: no valid behavior.
-            TypeError: ``situation`` is not a Situation or a behavior not an Atom.
-        """
+    def _policy(self, s: Situation, valid: Sequence[Atom], greedy: bool = False) -> Decision:
+        """The acting rule in ``s`` (see the module docstring)."""
+        if not isinstance(s, Situation):
+            raise TypeError(f"expected a Situation, got {type(s).__name__}")
+        behaviors = tuple(sorted(set(valid), key=str))
+        if not behaviors:
+            raise ValueError(f"no valid behavior in {s}")
+        if not all(isinstance(a, Atom) for a in behaviors):
+            raise TypeError(f"valid behaviors are Atoms, got {list(behaviors)!r} in {s}")
         cfg = self.config
-        options = _options(situation, tuple(valid_behaviors), self.phi)
-        self._met[situation, options.behaviors] = None
-        q_g = {a: self.q_ground.get((situation, a), cfg.q_init) for a in options.behaviors}
-
-        # Q_g: greedy, or ε-greedy (ε spread uniformly, the rest on the best).
-        from_ground = _uniform_over_best(q_g)
-        if not greedy:
-            eps = self._epsilon
-            n = len(q_g)
-            from_ground = {a: eps / n + (1.0 - eps) * p for a, p in from_ground.items()}
-
-        # The level: π_ab with weight kappa / (kappa + n(s)); greedy: whichever weighs more.
-        weight = 0.0
-        if cfg.use_abstract:
-            weight = _ratio(cfg.kappa, self.n_visits.get(situation, 0))
+        n = len(behaviors)
+        qg = [self._q_g(s, a) for a in behaviors]
+        if not cfg.use_abstract:
+            uniform = [1.0 / n] * n
+            weight, p_ab = 0.0, uniform
+        else:
+            sigma = self.phi.abstract(s)
+            alpha_of = [self.phi.abstract_behavior(a, s) for a in behaviors]
+            alphas = sorted(set(alpha_of), key=str)
+            self._met.setdefault(sigma, set()).update(alphas)
+            pi = self._pi_ab(sigma, alphas, self._prior_row(s, behaviors))
             if greedy:
-                weight = 1.0 if weight >= 0.5 and cfg.kappa > 0.0 else 0.0
-        if weight == 0.0:
-            return Decision(0.0, {}, from_ground)
+                pi = _argmax_share(pi)
+            p_ab = [0.0] * n
+            for alpha, p in zip(alphas, pi, strict=True):
+                members = [i for i in range(n) if alpha_of[i] == alpha]
+                if cfg.grounding == "uniform":
+                    shares = [1.0 / len(members)] * len(members)
+                else:
+                    shares = _argmax_share([qg[i] for i in members])
+                for i, share in zip(members, shares, strict=True):
+                    p_ab[i] += p * share
+            weight = _ratio(cfg.kappa, self.n_ground.get(s, 0))
+            if greedy:
+                weight = 1.0 if weight >= 0.5 else 0.0
+        eps = 0.0 if greedy else self.epsilon
+        explore = p_ab if cfg.use_abstract and cfg.exploration == "abstract" else [1.0 / n] * n
+        p_g = [eps * e + (1.0 - eps) * g for e, g in zip(explore, _argmax_share(qg), strict=True)]
+        return Decision(behaviors, weight, tuple(p_ab), tuple(p_g))
 
-        # π_ab over abstract behaviors (greedy: its most likely ones), then grounding.
-        pi = self.abstract_pi(situation, options.behaviors)
-        if greedy:
-            pi = _uniform_over_best(pi)
-        from_abstract = dict.fromkeys(options.behaviors, 0.0)
-        for alpha, p in pi.items():
-            group = options.groups[alpha]
-            if cfg.grounding == "ground_values":
-                share = _uniform_over_best({a: q_g[a] for a in group})
-            else:
-                share = {a: 1.0 / len(group) for a in group}
-            for a, s in share.items():
-                from_abstract[a] += p * s
-        return Decision(weight, from_abstract, from_ground)
+    def _draw(self, probs: Sequence[float]) -> int:
+        u = self.rng.random()
+        acc = 0.0
+        last = 0
+        for i, p in enumerate(probs):
+            if p > 0.0:
+                acc += p
+                last = i
+                if u < acc:
+                    return i
+        return last  # rounding left u just above the total
 
-    def probabilities(
-        self, situation: Situation, valid_behaviors: Sequence[Atom]
-    ) -> dict[Atom, float]:
-        """The learner's current action distribution over the valid behaviors
-        (the mixture of :meth:`decide`, as :meth:`act` samples it)."""
-        return self.decide(situation, valid_behaviors).probabilities()
+    def _choose(self, s: Situation, valid: Sequence[Atom], greedy: bool) -> tuple[Atom, bool]:
+        """A behavior drawn from ``_policy`` and whether π_ab chose it."""
+        d = self._policy(s, valid, greedy)
+        w = d.abstract_weight
+        from_abstract = w == 1.0 or (w > 0.0 and self.rng.random() < w)
+        i = self._draw(d.abstract if from_abstract else d.ground)
+        return d.behaviors[i], from_abstract
 
-    def _sample(
-        self, situation: Situation, valid_behaviors: Sequence[Atom], greedy: bool
-    ) -> tuple[Atom, bool]:
-        """A behavior drawn from :meth:`decide`, and whether π_ab chose it."""
-        decision = self.decide(situation, valid_behaviors, greedy)
-        w = decision.abstract_weight
-        from_abstract = w == 1.0 or (w > 0.0 and self._rng.random() < w)
-        chosen = decision.from_abstract if from_abstract else decision.from_ground
-        return _draw(chosen, float(self._rng.random())), from_abstract
-
-    # acting ---------------------------------------------------------------
     def act(
         self, situation: Situation, valid_behaviors: Sequence[Atom], greedy: bool = False
     ) -> Atom:
@@ -403,26 +358,33 @@ class TwoLevelSarsa:
         Raises:
             ValueError: no valid behavior.
         """
-        behavior, from_abstract = self._sample(situation, valid_behaviors, greedy)
+        behavior, from_abstract = self._choose(situation, valid_behaviors, greedy)
         self.last_level = "abstract" if from_abstract else "ground"
         return behavior
 
-    # online learning ------------------------------------------------------
+    def probabilities(
+        self, situation: Situation, valid_behaviors: Sequence[Atom], greedy: bool = False
+    ) -> dict[Atom, float]:
+        """The distribution ``act`` draws from, over the valid behaviors."""
+        return self._policy(situation, valid_behaviors, greedy).probabilities()
+
+    # --- 3. learning ------------------------------------------------------------
+
     def begin(self, situation: Situation, valid_behaviors: Sequence[Atom]) -> Atom:
         """Start a learning episode in ``situation``; returns the first behavior."""
         cfg = self.config
-        self._epsilon = max(cfg.epsilon_min, cfg.epsilon * cfg.epsilon_decay**self.episodes_done)
+        self.epsilon = max(cfg.epsilon_min, cfg.epsilon * cfg.epsilon_decay**self.episodes_done)
         self._trace = []
         return self._commit(situation, valid_behaviors)
 
-    def _commit(self, situation: Situation, valid_behaviors: Sequence[Atom]) -> Atom:
-        """Choose the behavior to execute in ``situation`` and count the visit."""
-        behavior, from_abstract = self._sample(situation, valid_behaviors, False)
-        self.n_visits[situation] = self.n_visits.get(situation, 0) + 1
-        self._current = (situation, _options(situation, tuple(valid_behaviors), self.phi), behavior)
-        self._trace.append((behavior, from_abstract))
+    def _commit(self, s: Situation, valid: Sequence[Atom]) -> Atom:
+        self._meet(s, valid)
+        a, from_abstract = self._choose(s, valid, False)
+        self.n_ground[s] = self.n_ground.get(s, 0) + 1
+        self._current = (s, a)
+        self._trace.append((a, from_abstract))
         self.last_level = "abstract" if from_abstract else "ground"
-        return behavior
+        return a
 
     def observe(
         self,
@@ -440,58 +402,48 @@ class TwoLevelSarsa:
         """
         if self._current is None:
             raise RuntimeError("observe() before begin(): no episode is running")
-        s, options, a = self._current
+        s, a = self._current
         if terminated:
-            self._update(s, options, a, reward, None)
+            self._update(s, a, reward, None)
             self._end()
             return None
         assert situation is not None and valid_behaviors is not None
         if truncated:
-            # A time limit is not a terminal state: bootstrap from the action the
-            # policy would take next, without executing it.
-            a2, _ = self._sample(situation, valid_behaviors, False)
-            following = (situation, _options(situation, tuple(valid_behaviors), self.phi), a2)
-            self._update(s, options, a, reward, following)
+            self._meet(situation, valid_behaviors)
+            nxt, _ = self._choose(situation, valid_behaviors, False)
+            self._update(s, a, reward, (situation, nxt))
             self._end()
             return None
-        a2 = self._commit(situation, valid_behaviors)
-        assert self._current is not None
-        self._update(s, options, a, reward, self._current)
-        return a2
+        nxt = self._commit(situation, valid_behaviors)
+        self._update(s, a, reward, (situation, nxt))
+        return nxt
 
     def _end(self) -> None:
         self._current = None
         self.episodes_done += 1
 
-    def _update(
-        self,
-        s: Situation,
-        options: _Options,
-        a: Atom,
-        r: float,
-        following: tuple[Situation, _Options, Atom] | None,
-    ) -> None:
-        """SARSA on both levels; ``following`` is (s', its options, a') or None."""
+    def _update(self, s: Situation, a: Atom, r: float, following: Key | None) -> None:
+        """SARSA on both levels; ``following`` is (s', a'), None at termination."""
         cfg = self.config
-        q = self.q_ground.get((s, a), cfg.q_init)
         target = r
         if following is not None:
-            s2, _, a2 = following
-            target += cfg.gamma * self.q_ground.get((s2, a2), cfg.q_init)
-        self.q_ground[s, a] = q + cfg.alpha * (target - q)
+            target += cfg.gamma * self._q_g(*following)
+        q = self._q_g(s, a)
+        self.q_ground[(s, a)] = q + cfg.alpha * (target - q)
         if not cfg.use_abstract:
             return
-        sigma, alpha = options.sigma, options.abstract_of[a]
-        qa = self.q_abstract.get((sigma, alpha), cfg.q_abstract_init)
+        sigma, alpha = self.phi.abstract(s), self.phi.abstract_behavior(a, s)
         target = r
         if following is not None:
-            _, options2, a2 = following
-            key2 = (options2.sigma, options2.abstract_of[a2])
-            target += cfg.gamma * self.q_abstract.get(key2, cfg.q_abstract_init)
-        self.q_abstract[sigma, alpha] = qa + cfg.alpha_abstract * (target - qa)
-        self.n_abstract_updates[sigma] = self.n_abstract_updates.get(sigma, 0) + 1
+            s2, a2 = following
+            alpha2 = self.phi.abstract_behavior(a2, s2)
+            target += cfg.gamma * self._q_ab(self.phi.abstract(s2), alpha2)
+        q = self._q_ab(sigma, alpha)
+        self.q_abstract[(sigma, alpha)] = q + cfg.alpha_abstract * (target - q)
+        self.n_abstract[sigma] = self.n_abstract.get(sigma, 0) + 1
 
-    # episodes -------------------------------------------------------------
+    # --- 4. episodes --------------------------------------------------------------
+
     def learn(
         self,
         env: Any,
@@ -579,13 +531,17 @@ class TwoLevelSarsa:
         self, env: Any, seed: int, number: int, learning: bool, greedy: bool
     ) -> EpisodeRecord:
         obs, info = env.reset(seed=seed)
-        valid = _valid(env, obs, info)
-        if learning:
-            action: Atom | None = self.begin(obs, valid)
-        else:
-            self._trace = []
-            action, level = self._sample(obs, valid, greedy)
-            self._trace.append((action, level))
+        self._trace = []
+
+        def next_action(obs: Any, info: Mapping[str, Any]) -> Atom:
+            valid = _valid(env, obs, info)
+            if learning and not self._trace:
+                return self.begin(obs, valid)
+            action, from_abstract = self._choose(obs, valid, greedy)
+            self._trace.append((action, from_abstract))
+            return action
+
+        action: Atom | None = next_action(obs, info)
         total = 0.0
         ticks = 0
         path = 0.0
@@ -597,16 +553,14 @@ class TwoLevelSarsa:
             total += float(reward)
             ticks += int(info.get("ticks", 0))
             path += float(info.get("path_length", 0.0))
-            done = terminated or truncated
-            valid = None if terminated else _valid(env, obs, info)
             if learning:
+                valid = None if terminated else _valid(env, obs, info)
                 action = self.observe(float(reward), obs, valid, terminated, truncated)
-            elif done:
+            elif terminated or truncated:
                 action = None
             else:
-                action, level = self._sample(obs, valid, greedy)  # type: ignore[arg-type]
-                self._trace.append((action, level))
-        levels = "".join("a" if lv else "g" for _, lv in self._trace)
+                action = next_action(obs, info)
+        levels = "".join("a" if lv else "g" for _, lv in self._trace[:steps])
         n_abstract = levels.count("a")
         return EpisodeRecord(
             episode=number,
@@ -619,60 +573,60 @@ class TwoLevelSarsa:
             n_ground=len(levels) - n_abstract,
             seed=seed,
             truncated=bool(truncated and not terminated),
-            levels=levels[:steps],
+            levels=levels,
             actions=tuple(a for a, _ in self._trace[:steps]),
         )
 
-    # inspection and export ------------------------------------------------
+    # --- inspection and export ------------------------------------------------------
+
     def q_value(self, situation: Situation, behavior: Atom) -> float:
-        """Q_g(s, a) (the initial value when never updated)."""
-        return self.q_ground.get((situation, behavior), self.config.q_init)
+        """Q_g(s, a); for a situation not met while learning, the initial value it
+        would get now."""
+        return self._q_g(situation, behavior)
 
     def q_abstract_value(self, situation: Situation, behavior: Atom) -> float:
-        """Q_ab(φ(s), α) for a ground (or abstract) situation and its behavior."""
-        key = (self.phi.abstract(situation), self.phi.abstract_behavior(behavior, situation))
-        return self.q_abstract.get(key, self.config.q_abstract_init)
+        """Q_ab(φ(s), α) for a ground situation and one of its behaviors."""
+        phi = self.phi
+        return self._q_ab(phi.abstract(situation), phi.abstract_behavior(behavior, situation))
 
     def visits(self, situation: Situation) -> int:
         """n(s): how often the learner acted in ``situation`` while learning."""
-        return self.n_visits.get(situation, 0)
+        return self.n_ground.get(situation, 0)
 
     def q_abstract_table(self) -> dict[Situation, dict[Atom, float]]:
-        """Q_ab as ``{σ: {α: value}}`` over the updated or loaded pairs."""
+        """Q_ab as ``{σ: {α: value}}`` over the updated or loaded pairs, sorted by str."""
         out: dict[Situation, dict[Atom, float]] = {}
-        for (sigma, alpha), value in self.q_abstract.items():
+        for (sigma, alpha), value in sorted(self.q_abstract.items(), key=lambda kv: str(kv[0][1])):
             out.setdefault(sigma, {})[alpha] = value
-        return {
-            s: dict(sorted(r.items(), key=lambda kv: str(kv[0])))
-            for s, r in sorted(out.items(), key=lambda kv: str(kv[0]))
-        }
+        return dict(sorted(out.items(), key=lambda kv: str(kv[0])))
 
     def abstract_policy(self) -> AbstractPolicy:
         """π_ab as a table over every abstract situation met, each row over the
         abstract behaviors found valid there (a starting π_0 blended in as when
-        acting; its row is averaged over the ground situations of σ).
+        acting; its row is averaged over the ground situations of σ met).
 
         The metadata's ``"visits"`` gives, per σ, the actions chosen in its ground
         situations while learning (so readers can sort by experience).
         """
         if not self.config.use_abstract:
             raise ConfigError("SarsaConfig.use_abstract = False: there is no abstract policy")
-        met: dict[Situation, list[tuple[Situation, _Options]]] = {}
-        for situation, valid in self._met:
-            options = _options(situation, valid, self.phi)
-            met.setdefault(options.sigma, []).append((situation, options))
+        priors: dict[Situation, list[dict[Atom, float]]] = {}
+        for (s, _), row in self._prior_rows.items():
+            if row is not None:
+                priors.setdefault(self.phi.abstract(s), []).append(row)
         table: dict[Situation, dict[Atom, float]] = {}
-        visits: dict[str, int] = {}
-        for sigma, group in met.items():
-            alphas = sorted({a for _, o in group for a in o.groups}, key=str)
-            pi = self._learned_pi(sigma, alphas)
-            rows = [r for s, o in group if (r := self._prior_row(s, o)) is not None]
+        for sigma, found in self._met.items():
+            alphas = sorted(found, key=str)
+            rows = priors.get(sigma)
+            prior = None
             if rows:
-                prior = {a: sum(r.get(a, 0.0) for r in rows) / len(rows) for a in alphas}
-                beta = _ratio(self.config.transfer_kappa, self.n_abstract_updates.get(sigma, 0))
-                pi = {a: beta * prior[a] + (1.0 - beta) * p for a, p in pi.items()}
-            table[sigma] = pi
-            visits[str(sigma)] = sum(self.n_visits.get(s, 0) for s in {s for s, _ in group})
+                prior = {
+                    alpha: sum(r.get(alpha, 0.0) for r in rows) / len(rows) for alpha in alphas
+                }
+            table[sigma] = dict(zip(alphas, self._pi_ab(sigma, alphas, prior), strict=True))
+        visits = {str(sigma): 0 for sigma in self._met}
+        for s, n in self.n_ground.items():
+            visits[str(self.phi.abstract(s))] += n
         metadata = {
             "source": "TwoLevelSarsa",
             "episodes": self.episodes_done,
@@ -715,7 +669,7 @@ class TwoLevelSarsa:
         return {
             "q_ground": len(self.q_ground),
             "q_abstract": len(self.q_abstract),
-            "situations": len(self.n_visits),
+            "situations": len(self.n_ground),
         }
 
     def __repr__(self) -> str:
