@@ -6,16 +6,18 @@ import dataclasses
 import math
 
 import numpy as np
+import pytest
 from houses import hallway_house, kitchen_house, two_doors
 
 from wrra.baselines.agents import OracleAgent, run_episodes
 from wrra.envs.config import WorldConfig
+from wrra.envs.costmap import DoorEstimate, LocalMap
 from wrra.envs.geometry import point_box_distance
 from wrra.envs.hlc import FAILURES, Controller
 from wrra.envs.house_env import HouseEnv
 from wrra.envs.layout import MIN_DOOR_WIDTH, HouseObject
 from wrra.envs.world import World
-from wrra.perception.detections import Outcome
+from wrra.perception.detections import Outcome, Pose
 
 # A box just east of the robot's start: the disc (0.25 m at x = 1.0) touches it.
 WEDGE = HouseObject("box1", "Sideboard", "a", (1.65, 1.0, 0.0), (0.8, 1.4))
@@ -143,3 +145,92 @@ def test_the_oracle_solves_generated_houses_with_noisy_cameras_and_laser():
     env = HouseEnv(family="eval", houses=50, world_config=noisy)
     records = run_episodes(env, OracleAgent(), 3, reset_seeds=[0, 1, 2])
     assert all(r.success for r in records)
+
+
+# A phantom wall (hits of a scan taken from a pose the odometry has drifted from)
+# across the room and beyond, between the robot and door d1, where nothing stands.
+PHANTOM = np.array([[3.0, y] for y in np.arange(-3.0, 7.01, 0.05)])
+
+
+def test_phantom_obstacles_are_cleared_before_no_route():
+    world = World(two_doors(start=(2.0, 2.0, 0.0)))
+    robot = Controller(world)
+    robot.place.add_hits(PHANTOM)
+    assert robot.place.plan((2.0, 2.0), (3.5, 1.0)) is None
+    result = robot.go_to_door("d1")
+    assert result.succeeded, result.message
+    steps = robot.last_motion.recoveries
+    # move_base's clear-costmap recovery: clear, turn so the laser maps the place
+    # again, replan; once in the behavior.
+    assert steps[:3] == ["clear_costmap", "rotate", "replan"]
+    assert steps.count("clear_costmap") == 1
+    assert robot.place.clearance_free((3.0, 1.0))
+
+
+def test_a_real_obstacle_survives_the_clearing_and_fails_no_route():
+    # Furniture on the door's front point: the laser maps it again after clearing.
+    block = HouseObject("box1", "Sideboard", "a", (3.3, 1.0, 0.0), (0.5, 1.6))
+    robot = Controller(World(two_doors([block], start=(1.5, 1.0, 0.0))))
+    result = robot.go_to_door("d1")
+    assert result.failure == "no_route"
+    steps = robot.last_motion.recoveries
+    # Cleared once in the behavior (bounded), then turned and replanned.
+    assert steps.count("clear_costmap") == 1
+    k = steps.index("clear_costmap")
+    assert steps[k : k + 3] == ["clear_costmap", "rotate", "replan"]
+    assert not robot.place.clearance_free((3.3, 1.0))
+
+
+def test_clearing_keeps_blocked_spots_and_restarts_door_estimates():
+    m = LocalMap(0.3)
+    m.add_hits(PHANTOM)
+    m.mark_blocked((1.0, 1.0))
+    m.add_door("d1", (0.0, 0.0, 0.0), 0.0, 4.0)
+    m.clear_obstacles()
+    assert m.clearance_free((3.0, 2.0))
+    assert not m.clearance_free((1.0, 1.0))
+    assert m.doors["d1"].center == (4.0, 0.0)  # kept until a new detection ...
+    m.add_door("d1", (0.0, 0.0, 0.0), 0.0, 3.0)
+    assert m.doors["d1"].center == (3.0, 0.0)  # ... which replaces it
+
+
+def test_a_door_estimate_follows_its_latest_detections():
+    est = DoorEstimate()
+    for _ in range(50):
+        est.add(1.0, 0.0)
+    for _ in range(30):
+        est.add(2.0, 0.0)
+    # A mean over all 80 would stay at 1.375: the moving average has nearly moved on.
+    assert est.center[0] > 1.9
+
+
+def test_the_map_moves_with_a_pose_correction():
+    m = LocalMap(0.3)
+    m.add_hits(np.array([[2.0, 0.0]]))
+    m.add_door("d1", (0.0, 0.0, 0.0), 0.0, 3.0)
+    m.looked_from.append((1.0, 0.0))
+    # The estimate was corrected from (0, 0, 0) to (1, 1, pi / 2) for the same reading.
+    m.move((0.0, 0.0, 0.0), (1.0, 1.0, math.pi / 2))
+    np.testing.assert_allclose(m.points, [[1.0, 3.0]], atol=1e-9)
+    np.testing.assert_allclose(m.doors["d1"].center, (1.0, 4.0), atol=1e-9)
+    np.testing.assert_allclose(m.looked_from, [(1.0, 2.0)], atol=1e-9)
+    assert not m.clearance_free((1.0, 3.0)) and m.clearance_free((2.0, 1.0))
+
+
+def test_the_controller_moves_its_map_when_the_pose_source_is_corrected():
+    world = World(two_doors(start=(2.0, 2.0, 0.0)))
+    offset = [0.0]
+
+    def pose():
+        p = world.odometer
+        return Pose(p.x + offset[0], p.y, p.theta)
+
+    robot = Controller(world, pose)
+    robot.find_door(ignore=frozenset({"d2"}))
+    before = robot.place.doors["d1"].center
+    offset[0] = 0.5  # a door marker corrected the estimate between two behaviors
+    # The next behavior starts from the corrected estimate (here it fails at once).
+    assert robot.pass_door("d1").failure == "not_at_door"
+    after = robot.place.doors["d1"].center
+    assert after == pytest.approx((before[0] + 0.5, before[1]), abs=0.01)
+    assert robot.go_to_door("d1").succeeded

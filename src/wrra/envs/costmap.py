@@ -51,13 +51,17 @@ _WALL_REFIT_M = 0.04
 #: Fewer inlier hits than this and the door's normal is taken as pointing at the robot.
 _MIN_WALL_HITS = 5
 
+#: A door's estimate averages about this many of its latest detections (door-camera
+#: frames, 3 s at its rate): enough to divide the camera's noise by three.
+_DOOR_WINDOW = 10
+
 _NEIGHBOURS = tuple(
     (dj, di, math.hypot(dj, di)) for dj in (-1, 0, 1) for di in (-1, 0, 1) if dj or di
 )
 
 
 class DoorEstimate:
-    """A door seen by the door camera: the mean of its detected centres."""
+    """A door seen by the door camera: the mean of its latest detected centres."""
 
     __slots__ = ("n", "x", "y")
 
@@ -67,9 +71,18 @@ class DoorEstimate:
         self.y = 0.0
 
     def add(self, x: float, y: float) -> None:
+        # A running mean over the first detections, then a moving average over the
+        # latest ones: those agree with the current pose estimate, while older ones
+        # were placed from poses the odometry has drifted from since.
         self.n += 1
-        self.x += (x - self.x) / self.n
-        self.y += (y - self.y) / self.n
+        k = min(self.n, _DOOR_WINDOW)
+        self.x += (x - self.x) / k
+        self.y += (y - self.y) / k
+
+    def restart(self) -> None:
+        """Start the mean afresh: the next detection replaces the estimate (kept
+        until then), so detections made before the pose drifted no longer count."""
+        self.n = 0
 
     @property
     def center(self) -> Point:
@@ -157,6 +170,55 @@ class LocalMap:
         close the robot stands (so a plan from the same pose goes another way)."""
         self.blocked.append((float(point[0]), float(point[1])))
         self.add_hits(np.array([point]))
+
+    def clear_obstacles(self) -> None:
+        """Forget every laser hit and beam end sensed so far, as move_base's
+        clear-costmap recovery resets its obstacle layer: hits taken from poses the
+        odometry has drifted away from since smear across door gaps and close them.
+        The spots marked blocked stay obstacles; each door's estimate restarts with
+        its next detection."""
+        self._cells = set()
+        self._hits = []
+        self._points = np.zeros((0, 2))
+        self._open = []
+        self._walls = {}
+        self._version += 1
+        if self.blocked:
+            self.add_hits(np.array(self.blocked))
+        for est in self.doors.values():
+            est.restart()
+
+    def move(self, before: tuple[float, float, float], after: tuple[float, float, float]) -> None:
+        """Move everything sensed here rigidly with the robot's pose estimate, which was
+        corrected from ``before`` to ``after`` (``(x, y, heading)``, the same odometry
+        reading): the map was built from the estimates before the correction, so it
+        keeps its place relative to the robot."""
+        dth = after[2] - before[2]
+        c, s = math.cos(dth), math.sin(dth)
+        rot = np.array([[c, s], [-s, c]])  # row vectors: p @ rot is R(dth) p
+        shift = np.array(after[:2]) - np.array(before[:2]) @ rot
+
+        def move(points: np.ndarray) -> np.ndarray:
+            return points @ rot + shift
+
+        points = move(self.points) if len(self.points) else self.points
+        self._open = [move(np.concatenate(self._open))] if self._open else []
+        self.blocked = (
+            [tuple(map(float, q)) for q in move(np.array(self.blocked))] if (self.blocked) else []
+        )
+        self.looked_from = (
+            [tuple(map(float, q)) for q in move(np.array(self.looked_from))]
+            if (self.looked_from)
+            else []
+        )
+        for est in self.doors.values():
+            est.x, est.y = (float(v) for v in move(np.array([est.x, est.y])))
+        self._cells = set()
+        self._hits = []
+        self._points = np.zeros((0, 2))
+        self._walls = {}
+        self._version += 1
+        self.add_hits(points)
 
     def add_door(
         self, door_id: str, pose: tuple[float, float, float], bearing: float, rng: float

@@ -26,8 +26,14 @@ local costmap and recover as ROS move_base does when
 progress stops: back off, rotate in place (the laser marks what it sees), mark the
 spot that blocked, replan and retry, at most ``recovery_attempts`` times; only then
 does the behavior fail as ``blocked``. The marked spot stays in the place's map, so
-a later attempt from the same pose plans another way. Every failed behavior carries
-one of :data:`FAILURES` in ``BehaviorResult.failure``.
+a later attempt from the same pose plans another way. When the costmap holds no
+path, the behavior first clears it as move_base's clear-costmap recovery does
+(``clear_costmap``: forget the laser hits, which odometry drift smears across door
+gaps; turn once around so the laser maps the place from here; replan), once per
+behavior; only then does it fail as ``no_route``. When the pose source was corrected
+between two behaviors (a door marker seen again), the place's map moves with it, so
+it keeps its place relative to the robot. Every failed behavior carries one of
+:data:`FAILURES` in ``BehaviorResult.failure``.
 """
 
 from __future__ import annotations
@@ -50,7 +56,7 @@ Point = tuple[float, float]
 FAILURES: dict[str, str] = {
     "timeout": "the behavior's tick limit was reached",
     "blocked": "progress stopped and every recovery (back off, rotate, replan) failed",
-    "no_route": "the costmap holds no free path to the goal",
+    "no_route": "the costmap holds no free path to the goal, even after clearing it",
     "not_visible": "the door was not seen in this place",
     "not_at_door": "goToNextPlace needs the robot at the front of the door, facing it",
     "missed": "the drive ended but the robot is not at the front of the door",
@@ -75,6 +81,8 @@ _MAX_FRONTIER_VISITS = 6
 _APPROACH_M = 2.0
 #: goToDoor refines its goal at most this many times.
 _MAX_REFINES = 6
+#: The recovery step that clears the costmap (once per behavior, before ``no_route``).
+_CLEAR_COSTMAP = "clear_costmap"
 
 
 class _Failed(Exception):
@@ -207,10 +215,11 @@ class Controller:
         depth = robot.config.door_front_m
 
         approach = [True]  # head for the door first while its wall is unseen
+        start = (m.pose.x, m.pose.y)
 
         def front() -> tuple[Point, Point, bool] | None:
             """The goal, the door's centre, and whether the goal is the front."""
-            frame = place.door_frame(door_id, (m.pose.x, m.pose.y))
+            frame = _facing(place.door_frame(door_id, (m.pose.x, m.pose.y)), start)
             if frame is None:
                 return None
             (cx, cy), (nx, ny) = frame
@@ -305,9 +314,21 @@ class Controller:
     # -- helpers ---------------------------------------------------------------------
 
     def _start(self, max_ticks: int) -> Motion:
+        self._follow_correction()
         m = Motion(self.robot, self.pose, self.place, max_ticks)
         self.last_motion = m
         return m
+
+    def _follow_correction(self) -> None:
+        """Move the place's map with the pose estimate when it was corrected since the
+        last behavior ended (a door marker seen again): the map was drawn from the
+        uncorrected estimates, and planning needs it where the robot believes it is."""
+        last = self.last_motion
+        if last is None:
+            return
+        before, after = last.pose, self.pose()
+        if (before.x, before.y, before.theta) != (after.x, after.y, after.theta):
+            self.place.move((before.x, before.y, before.theta), (after.x, after.y, after.theta))
 
     def _run(self, m: Motion, body: Callable[[], BehaviorResult]) -> BehaviorResult:
         try:
@@ -351,13 +372,9 @@ class Controller:
         """
         c = self.robot.config
         for attempt in range(c.recovery_attempts + 1):
-            route = m.place.plan((m.pose.x, m.pose.y), goal)
-            if route is None:
-                # A goal estimated from noisy readings may fall just inside the
-                # inflation: the free point nearest to it will do.
-                near = m.place.nearest_free(goal)
-                if near is not None and math.dist(near, goal) <= _GOAL_SHIFT_M:
-                    route = m.place.plan((m.pose.x, m.pose.y), near)
+            route = self._plan(m, goal)
+            if route is None and _CLEAR_COSTMAP not in m.recoveries:
+                route = self._clear_and_replan(m, goal)
             if route is None:
                 raise _Failed("no_route", f"no free path to {_fmt(goal)} on the costmap")
             m.routes.append(route)
@@ -375,6 +392,28 @@ class Controller:
             full_turn(m)
             m.recoveries.append("replan")
         raise _Failed("blocked", f"blocked on the way to {_fmt(goal)}")
+
+    def _plan(self, m: Motion, goal: Point) -> tuple[Point, ...] | None:
+        """A route to ``goal`` on the place's costmap, or ``None``."""
+        route = m.place.plan((m.pose.x, m.pose.y), goal)
+        if route is None:
+            # A goal estimated from noisy readings may fall just inside the
+            # inflation: the free point nearest to it will do.
+            near = m.place.nearest_free(goal)
+            if near is not None and math.dist(near, goal) <= _GOAL_SHIFT_M:
+                route = m.place.plan((m.pose.x, m.pose.y), near)
+        return route
+
+    def _clear_and_replan(self, m: Motion, goal: Point) -> tuple[Point, ...] | None:
+        """move_base's clear-costmap recovery before giving up on a route: forget
+        the obstacles sensed from earlier (drifted) poses, turn once around so the
+        laser maps the place again from this pose, and plan again."""
+        m.recoveries.append(_CLEAR_COSTMAP)
+        m.place.clear_obstacles()
+        m.recoveries.append("rotate")
+        full_turn(m)
+        m.recoveries.append("replan")
+        return self._plan(m, goal)
 
     def _look_around(self, m: Motion, stop: Callable[[], bool] | None = None) -> bool:
         """Turn once around here; True when ``stop()`` fired."""
@@ -443,6 +482,19 @@ class Controller:
             free = self.place.nearest_free(q)
             points.append(q if free is None else free)
         return points
+
+
+def _facing(frame: tuple[Point, Point] | None, ref: Point) -> tuple[Point, Point] | None:
+    """A door's frame with its normal turned towards ``ref``: the front of a door
+    stays on the side the behavior started from, even when a noisy estimate lets
+    the robot stray past the door's line (else the normal, which points at the
+    robot, would flip and lead it through the door)."""
+    if frame is None:
+        return None
+    (cx, cy), (nx, ny) = frame
+    if nx * (ref[0] - cx) + ny * (ref[1] - cy) < 0:
+        return (cx, cy), (-nx, -ny)
+    return frame
 
 
 def _dist(p: Pose, q: Point) -> float:

@@ -188,7 +188,7 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
     |---|---|
     | ``timeout`` | the behavior's tick limit was reached |
     | ``blocked`` | progress stopped and every recovery (back off, rotate, replan) failed |
-    | ``no_route`` | the local costmap holds no free path to the goal |
+    | ``no_route`` | the local costmap holds no free path to the goal, even after clearing it |
     | ``not_visible`` | the door was not seen in this place |
     | ``not_at_door`` | ``goToNextPlace`` needs the robot at the front of the door, facing it |
     | ``missed`` | the drive ended, but not at the front of the door |
