@@ -26,7 +26,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from wrra.angles import TWO_PI as _TWO_PI
+from wrra.angles import wrap_angle
 from wrra.envs.config import WorldConfig
 from wrra.envs.geometry import Boxes, RoomView, StaticGeometry, hit_times
 from wrra.perception.detections import DoorDetection, ObjectDetection, Pose, SensorFrame
@@ -196,7 +196,7 @@ class SensorSuite:
             return None
         if abs(last[0] - x) > SKIP_TOLERANCE_M or abs(last[1] - y) > SKIP_TOLERANCE_M:
             return None
-        if abs((last[2] - th + math.pi) % _TWO_PI - math.pi) > SKIP_TOLERANCE_RAD:
+        if abs(wrap_angle(last[2] - th)) > SKIP_TOLERANCE_RAD:
             return None
         return last[4], last[5]
 
@@ -366,11 +366,11 @@ class SensorSuite:
         last = self._odom_true
         self._odom_true = (x, y, th)
         if last is None or not self.noisy_odometry:
-            self._odom_reading = Pose(x, y, (th + math.pi) % _TWO_PI - math.pi)
+            self._odom_reading = Pose(x, y, wrap_angle(th))
             return self._odom_reading
         px, py, pth = last
         dx, dy = x - px, y - py
-        dth = (th - pth + math.pi) % _TWO_PI - math.pi
+        dth = wrap_angle(th - pth)
         dist = math.hypot(dx, dy)
         if dist < 1e-12 and abs(dth) < 1e-12:
             return self._odom_reading
@@ -389,7 +389,7 @@ class SensorSuite:
         self._odom_reading = Pose(
             r.x + cr * fwd - sr * side,
             r.y + sr * fwd + cr * side,
-            (r.theta + dth + math.pi) % _TWO_PI - math.pi,
+            wrap_angle(r.theta + dth),
         )
         return self._odom_reading
 
@@ -409,7 +409,7 @@ class SensorSuite:
             bearing += float(rng.normal(0.0, c.bearing_noise_rad))
         if c.range_noise_m > 0:
             rng_m = max(0.0, rng_m + float(rng.normal(0.0, c.range_noise_m)))
-        return (bearing + math.pi) % _TWO_PI - math.pi, rng_m
+        return wrap_angle(bearing), rng_m
 
     def _object_detections(
         self,
@@ -429,7 +429,7 @@ class SensorSuite:
             if self.noisy_detection and rng.random() >= c.detection_probability:
                 continue
             ox, oy = self.object_centers[k]
-            b = (math.atan2(oy - y, ox - x) - th + math.pi) % _TWO_PI - math.pi
+            b = wrap_angle(math.atan2(oy - y, ox - x) - th)
             r = math.hypot(ox - x, oy - y)
             if self.noisy_values:
                 b, r = self._noisy(rng, b, r)
@@ -443,7 +443,7 @@ class SensorSuite:
                 )
                 r = float(rng.uniform(0.5, c.object_camera_range_m))
                 false_ids[0] += 1
-                b = (b + math.pi) % _TWO_PI - math.pi
+                b = wrap_angle(b)
                 out.append(
                     ObjectDetection(f"false{false_ids[0]}", cls, b, r, self.cam_names[cam], stamp)
                 )
@@ -467,7 +467,7 @@ class SensorSuite:
             did = view.doors[k]
             door = self.geometry.doors[did]
             dx, dy = door.center
-            b = (math.atan2(dy - y, dx - x) - th + math.pi) % _TWO_PI - math.pi
+            b = wrap_angle(math.atan2(dy - y, dx - x) - th)
             r = math.hypot(dx - x, dy - y)
             # The marker faces into the robot's side of the wall (it is in sight).
             nx, ny = door.normals[0]
@@ -478,7 +478,7 @@ class SensorSuite:
                 b, r = self._noisy(rng, b, r)
                 if c.bearing_noise_rad > 0:
                     facing += float(rng.normal(0.0, c.bearing_noise_rad))
-            facing = (facing + math.pi) % _TWO_PI - math.pi
+            facing = wrap_angle(facing)
             out.append(DoorDetection(did, b, r, facing, door.width, stamp))
         return tuple(out)
 
