@@ -4,12 +4,17 @@ As move_base ran without a static map in the paper, the robot plans only on what
 sensed since it entered the current place: every laser hit (a beam shorter than the
 scanner's range) marks its cell as an obstacle, cells where recovery found the way
 blocked are marked too, and the obstacles are inflated by the robot's radius plus
-its clearance. Space the laser has not seen counts as free (move_base's default
-without ``track_unknown_space``); the low-level controller's laser guard and the
-recovery behaviors handle what that optimism misses.
+its clearance. As move_base's inflation layer, that inflation is a cost, not a wall:
+a plan may pass closer (down to the robot's radius plus a sliver, the *lethal*
+radius) where nothing wider exists, as through a door at the narrowest width the
+robot can pass, and keeps to the middle of such a passage. Space the laser has not
+seen counts as free (move_base's default without ``track_unknown_space``); the
+low-level controller's laser guard and the recovery behaviors handle what that
+optimism misses.
 
 Door positions come from the door camera (a running mean of the detections in this
-place); a door's normal from the laser hits of the wall it sits in.
+place); a door's normal from the direction its marker faces, or without it from the
+laser hits of the wall it sits in.
 
 >>> m = LocalMap(0.3)
 >>> m.add_hits(np.array([[2.0, y] for y in np.arange(-1.0, 1.01, 0.1)]))
@@ -24,16 +29,25 @@ import math
 
 import numpy as np
 from scipy import ndimage
+from scipy.spatial import cKDTree
 
-__all__ = ["CELL_M", "DoorEstimate", "LocalMap"]
+__all__ = ["CELL_M", "LETHAL_MARGIN_M", "DoorEstimate", "LocalMap"]
 
 Point = tuple[float, float]
 
 #: Costmap resolution in metres.
 CELL_M = 0.1
-#: A hit lies anywhere in its cell: grid distances between cell centres are short by
-#: up to half the cell's diagonal.
+#: A hit lies anywhere in its cell: the first plan keeps this much (half the cell's
+#: diagonal) beyond the inflation, as the unseen side of an obstacle may be nearer.
 _CELL_DOUBT_M = CELL_M * math.sqrt(0.5)
+#: The lethal radius is the robot's radius plus this (metres): laser hits sample a
+#: surface a few centimetres apart, so the true surface may lie a little nearer than
+#: the nearest hit.
+LETHAL_MARGIN_M = 0.02
+#: Extra cost per cell step of passing a cell within the inflation (rising linearly
+#: to twice this at the lethal radius): a plan detours far rather than pass within
+#: the inflation, and keeps to the middle of a passage that leaves no other way.
+_INFLATED_COST = 10.0
 #: Margin in metres of free space kept around the robot and the goal in a plan's window.
 _WINDOW_PAD_M = 2.0
 #: Wall hits within this ring (metres) around a door's centre fit the wall's direction.
@@ -57,29 +71,45 @@ _NEIGHBOURS = tuple(
 
 
 class DoorEstimate:
-    """A door seen by the door camera: the mean of its detected centres."""
+    """A door seen by the door camera: the mean of its detected centres, and of the
+    directions its marker faced (a sum of unit vectors)."""
 
-    __slots__ = ("n", "x", "y")
+    __slots__ = ("fx", "fy", "n", "x", "y")
 
     def __init__(self) -> None:
         self.n = 0
         self.x = 0.0
         self.y = 0.0
+        self.fx = 0.0
+        self.fy = 0.0
 
-    def add(self, x: float, y: float) -> None:
+    def add(self, x: float, y: float, facing: float | None = None) -> None:
         self.n += 1
         self.x += (x - self.x) / self.n
         self.y += (y - self.y) / self.n
+        if facing is not None:
+            self.fx += math.cos(facing)
+            self.fy += math.sin(facing)
 
     @property
     def center(self) -> Point:
         return (self.x, self.y)
 
-    def __getstate__(self) -> tuple[int, float, float]:
-        return (self.n, self.x, self.y)
+    @property
+    def normal(self) -> Point | None:
+        """The unit direction the door's marker faces (into this place), if seen."""
+        norm = math.hypot(self.fx, self.fy)
+        if norm < 1e-9:
+            return None
+        return (self.fx / norm, self.fy / norm)
 
-    def __setstate__(self, state: tuple[int, float, float]) -> None:
-        self.n, self.x, self.y = state
+    def __getstate__(self) -> tuple[int, float, float, float, float]:
+        return (self.n, self.x, self.y, self.fx, self.fy)
+
+    def __setstate__(self, state: tuple[float, ...]) -> None:
+        n, self.x, self.y, *facing = state
+        self.n = int(n)
+        self.fx, self.fy = facing if facing else (0.0, 0.0)
 
 
 class LocalMap:
@@ -87,10 +117,14 @@ class LocalMap:
 
     Args:
         inflation_m: Obstacles grow by this radius (robot radius plus clearance).
+        lethal_m: No plan comes closer than this to an obstacle (the robot's radius
+            plus a sliver); between the two, closeness costs. Defaults to
+            ``inflation_m`` (no costly band).
     """
 
-    def __init__(self, inflation_m: float) -> None:
+    def __init__(self, inflation_m: float, lethal_m: float | None = None) -> None:
         self.inflation_m = float(inflation_m)
+        self.lethal_m = min(self.inflation_m, float(inflation_m if lethal_m is None else lethal_m))
         self._cells: set[int] = set()  # obstacle cells, as :func:`_cell_keys`
         self._hits: list[np.ndarray] = []
         self._points: np.ndarray = np.zeros((0, 2))
@@ -104,6 +138,8 @@ class LocalMap:
         self.surveyed = False
         self._grid_key: tuple[int, int, int, int, int] | None = None
         self._grid: np.ndarray = np.zeros((0, 0))
+        self._hit_grid_key: tuple[int, int, int, int, int] | None = None
+        self._hit_grid: np.ndarray = np.zeros((0, 0))
         self._version = 0
         # door id -> (obstacle cells, centre x, centre y, wall normal) at the last fit
         self._walls: dict[str, tuple[int, float, float, tuple[float, float] | None]] = {}
@@ -159,12 +195,22 @@ class LocalMap:
         self.add_hits(np.array([point]))
 
     def add_door(
-        self, door_id: str, pose: tuple[float, float, float], bearing: float, rng: float
+        self,
+        door_id: str,
+        pose: tuple[float, float, float],
+        bearing: float,
+        rng: float,
+        facing: float | None = None,
     ) -> None:
-        """Add a door camera detection made at ``pose``."""
+        """Add a door camera detection made at ``pose`` (``facing``: the bearing of
+        the marker's normal in the robot frame, if measured)."""
         a = pose[2] + bearing
         est = self.doors.setdefault(door_id, DoorEstimate())
-        est.add(pose[0] + rng * math.cos(a), pose[1] + rng * math.sin(a))
+        est.add(
+            pose[0] + rng * math.cos(a),
+            pose[1] + rng * math.sin(a),
+            None if facing is None else pose[2] + facing,
+        )
 
     @property
     def points(self) -> np.ndarray:
@@ -179,14 +225,18 @@ class LocalMap:
     def door_frame(self, door_id: str, robot_xy: Point) -> tuple[Point, Point] | None:
         """The door's estimated centre and unit normal pointing into this place.
 
-        The normal is perpendicular to the wall line fitted through the laser hits
-        around the door (the line through the door's centre that most hits lie on),
-        or, with too few hits, the direction from the door to the robot.
+        The normal is the mean direction the door's marker faced, when the camera
+        measured it; else perpendicular to the wall line fitted through the laser
+        hits around the door (the line through the door's centre that most hits lie
+        on), or, with too few hits, the direction from the door to the robot.
         """
         est = self.doors.get(door_id)
         if est is None:
             return None
         cx, cy = est.x, est.y
+        facing = est.normal
+        if facing is not None:
+            return (cx, cy), facing
         tx, ty = robot_xy[0] - cx, robot_xy[1] - cy
         wall = self._wall(door_id, cx, cy)
         if wall is not None:
@@ -198,8 +248,8 @@ class LocalMap:
         return (cx, cy), (tx / d, ty / d)
 
     def wall_seen(self, door_id: str) -> bool:
-        """True when the door's normal comes from the laser hits of its wall (else
-        :meth:`door_frame` guesses it from where the robot stands)."""
+        """True when the laser hits of the door's wall were seen (so that its
+        neighbourhood is mapped; the normal may come from the door's marker)."""
         est = self.doors.get(door_id)
         if est is None:
             return False
@@ -253,10 +303,15 @@ class LocalMap:
             math.ceil((max(ys) + pad) / CELL_M),
         )
 
-    def free_grid(self, window: tuple[int, int, int, int]) -> np.ndarray:
+    def free_grid(
+        self, window: tuple[int, int, int, int], radius: float | None = None
+    ) -> np.ndarray:
         """Cells ``(ny, nx)`` of ``window = (i0, j0, i1, j1)`` clear of the inflated
-        obstacles (cell ``(j, i)`` is centred at ``((i0 + i + 0.5) * CELL_M, ...)``)."""
-        return self.distance_grid(window) >= self.inflation_m + _CELL_DOUBT_M
+        obstacles (cell ``(j, i)`` is centred at ``((i0 + i + 0.5) * CELL_M, ...)``),
+        or, given ``radius``, whose centre lies at least that far from every hit."""
+        if radius is None:
+            return self.distance_grid(window) >= self.inflation_m + _CELL_DOUBT_M
+        return self.hit_distance_grid(window) >= radius
 
     def distance_grid(self, window: tuple[int, int, int, int]) -> np.ndarray:
         """Metres from each cell of ``window`` to the nearest obstacle cell."""
@@ -277,18 +332,42 @@ class LocalMap:
         self._grid_key, self._grid = key, dist
         return dist
 
-    def clearance_free(self, p: Point) -> bool:
-        """True when the robot's disc centred at ``p`` keeps clear of every obstacle."""
+    def hit_distance_grid(self, window: tuple[int, int, int, int]) -> np.ndarray:
+        """Metres from each cell centre of ``window`` to the nearest obstacle point
+        (exact, where :meth:`distance_grid` rounds each hit to its cell)."""
+        key = (*window, self._version)
+        if key == self._hit_grid_key:
+            return self._hit_grid
+        i0, j0, i1, j1 = window
+        shape = (j1 - j0, i1 - i0)
+        pts = self.points
+        if len(pts):
+            xs = (np.arange(i0, i1) + 0.5) * CELL_M
+            ys = (np.arange(j0, j1) + 0.5) * CELL_M
+            gx, gy = np.meshgrid(xs, ys)
+            dist, _ = cKDTree(pts).query(np.stack([gx.ravel(), gy.ravel()], 1))
+            dist = dist.reshape(shape)
+        else:
+            dist = np.full(shape, np.inf)
+        self._hit_grid_key, self._hit_grid = key, dist
+        return dist
+
+    def clearance_free(self, p: Point, radius: float | None = None) -> bool:
+        """True when ``p`` lies at least ``radius`` (the inflation radius by default)
+        from every obstacle."""
         pts = self.points
         if not len(pts):
             return True
+        r = self.inflation_m if radius is None else radius
         d2 = (pts[:, 0] - p[0]) ** 2 + (pts[:, 1] - p[1]) ** 2
-        return bool(d2.min() >= self.inflation_m**2)
+        return bool(d2.min() >= r * r)
 
-    def clear(self, p: Point, q: Point, exempt: float = 0.0) -> bool:
+    def clear(self, p: Point, q: Point, exempt: float = 0.0, margin: float | None = None) -> bool:
         """True when the disc moving straight from ``p`` to ``q`` keeps clear of the
         obstacles (the first ``exempt`` metres excepted: the robot may start close)
-        and comes no closer to a blocked spot than it starts."""
+        and comes no closer to a blocked spot than it starts. ``margin`` is the
+        distance kept (the inflation radius and half a cell by default: hits sample
+        a surface a beam spacing apart)."""
         pts = self.points
         if not len(pts):
             return True
@@ -299,8 +378,8 @@ class LocalMap:
         rx, ry = pts[:, 0] - p[0], pts[:, 1] - p[1]
         t = np.clip((rx * dx + ry * dy) / length2, 0.0, 1.0) if length2 > 0 else np.zeros(len(pts))
         ex, ey = rx - t * dx, ry - t * dy
-        # Hits sample a surface a beam spacing apart: keep half a cell more.
-        margin = self.inflation_m + 0.5 * CELL_M
+        if margin is None:
+            margin = self.inflation_m + 0.5 * CELL_M
         near = ex * ex + ey * ey < margin * margin
         if exempt > 0 and length2 > 0:
             near &= t * math.sqrt(length2) >= exempt
@@ -320,11 +399,14 @@ class LocalMap:
     def nearest_free(
         self, p: Point, window: tuple[int, int, int, int] | None = None
     ) -> Point | None:
-        """The free cell centre nearest to ``p`` (``p`` itself when it is free)."""
+        """The free cell centre nearest to ``p`` (``p`` itself when it is free): clear
+        of the inflation if any cell is, else of the lethal radius."""
         if self.clearance_free(p):
             return p
         window = window or self._window([p])
         free = self.free_grid(window)
+        if not free.any():
+            free = self.free_grid(window, self.lethal_m)
         if not free.any():
             return None
         jj, ii = np.nonzero(free)
@@ -336,15 +418,37 @@ class LocalMap:
     def plan(self, start: Point, goal: Point) -> tuple[Point, ...] | None:
         """Waypoints from ``start`` to ``goal`` around the inflated obstacles.
 
-        Straight when the segment is clear; else an A* path over the costmap's free
-        cells, pulled tight into a few waypoints. ``None`` when no path exists.
+        Straight when the segment is clear of the inflation; else an A* path over
+        the cells clear of the inflation by half a cell's diagonal (a hit lies
+        anywhere in its cell), or, when there is none, over the cells clear of the
+        lethal radius, costlier the nearer it passes to an obstacle; pulled tight
+        into a few waypoints (no shortcut passes nearer to an obstacle than the path
+        it replaces). ``None`` when no path exists.
         """
         exempt = self.inflation_m + CELL_M
         if self.clear(start, goal, exempt):
             return (goal,)
         window = self._window([start, goal])
-        dist = self.distance_grid(window)
-        free = dist >= self.inflation_m + _CELL_DOUBT_M
+        way = self._plan_on(window, start, goal, self.distance_grid(window), self.inflation_m)
+        if way is None and self.lethal_m < self.inflation_m:
+            way = self._plan_on(window, start, goal, self.hit_distance_grid(window), self.lethal_m)
+        return way
+
+    def _plan_on(
+        self,
+        window: tuple[int, int, int, int],
+        start: Point,
+        goal: Point,
+        dist: np.ndarray,
+        lethal: float,
+    ) -> tuple[Point, ...] | None:
+        """An A* plan over the cells whose ``dist`` is at least ``lethal`` (with the
+        inflation: plus half a cell's diagonal)."""
+        exempt = self.inflation_m + CELL_M
+        infl = self.inflation_m
+        if lethal >= infl:
+            lethal = infl + _CELL_DOUBT_M
+        free = dist >= lethal
         i0, j0 = window[0], window[1]
         ny, nx = free.shape
 
@@ -355,29 +459,56 @@ class LocalMap:
             )
 
         s, g = cell(start), cell(goal)
-        # The robot may stand within the inflation (after a contact): let it leave by
-        # the cells near it that its disc can still occupy.
-        near = _disc(free.shape, s, self.inflation_m / CELL_M)
-        free |= near & (dist >= 0.5 * self.inflation_m)
+        # The robot may stand within the lethal radius (after a contact): let it
+        # leave by the cells near it that its disc can still occupy.
+        near = _disc(free.shape, s, infl / CELL_M)
+        free |= near & (dist >= 0.5 * min(lethal, infl))
         free[s] = True
-        free[g] = free[g] or self.clearance_free(goal)
+        free[g] = free[g] or self.clearance_free(goal, min(lethal, infl))
         if not free[g]:
             return None
-        cells = _astar(free, s, g)
+        span = max(infl - self.lethal_m, 1e-9)
+        penalty = np.where(
+            dist < infl, _INFLATED_COST * (1.0 + np.clip((infl - dist) / span, 0.0, 1.0)), 0.0
+        )
+        cells = _astar(free, penalty, s, g)
         if cells is None:
             return None
         points = [((i0 + i + 0.5) * CELL_M, (j0 + j + 0.5) * CELL_M) for j, i in cells]
+        # On the inflation's grid every cell has room (hits rounded to cells).
+        tight = lethal < infl
+        room = [min(float(dist[j, i]), infl) if tight else infl for j, i in cells]
         way: list[Point] = []
         anchor, anchor_exempt = start, exempt
-        prev = points[0]
-        for p in points[1:]:
-            if not self.clear(anchor, p, anchor_exempt):
+        prev, low = points[0], room[0]
+        for p, r in zip(points[1:], room[1:], strict=True):
+            low = min(low, r)
+            if not self.clear(anchor, p, anchor_exempt, self._margin(low)):
                 way.append(prev)
-                anchor, anchor_exempt = prev, 0.0
+                anchor, anchor_exempt, low = prev, 0.0, r
             prev = p
-        if not self.clear(anchor, goal, anchor_exempt):
+        if not self.clear(anchor, goal, anchor_exempt, self._margin(low)):
             way.append(prev)
         return (*way, goal)
+
+    def _margin(self, room: float) -> float:
+        """The margin a shortcut keeps where the path it replaces had ``room``."""
+        if room >= self.inflation_m:
+            return self.inflation_m + 0.5 * CELL_M
+        return max(self.lethal_m, room - 0.5 * CELL_M)
+
+    def depth(self, origin: Point, direction: Point, half_width: float, skip: float) -> float:
+        """Metres from ``origin`` along the unit ``direction`` to the nearest obstacle
+        point within ``half_width`` of that ray and beyond ``skip`` metres (how deep
+        the space before a door is); infinite when none was seen."""
+        pts = self.points
+        if not len(pts):
+            return math.inf
+        rx, ry = pts[:, 0] - origin[0], pts[:, 1] - origin[1]
+        along = rx * direction[0] + ry * direction[1]
+        across = np.abs(ry * direction[0] - rx * direction[1])
+        ahead = along[(along > skip) & (across < half_width)]
+        return float(ahead.min()) if len(ahead) else math.inf
 
     def _here(self, pts: np.ndarray, robot_xy: Point) -> np.ndarray:
         """``pts`` without those behind the wall of a known door (in the next place,
@@ -456,9 +587,10 @@ def _disc(shape: tuple[int, ...], c: tuple[int, int], r: float) -> np.ndarray:
 
 
 def _astar(
-    free: np.ndarray, s: tuple[int, int], g: tuple[int, int]
+    free: np.ndarray, penalty: np.ndarray, s: tuple[int, int], g: tuple[int, int]
 ) -> list[tuple[int, int]] | None:
-    """Cells of a shortest 8-connected path from ``s`` to ``g`` over ``free`` cells."""
+    """Cells of a cheapest 8-connected path from ``s`` to ``g`` over ``free`` cells
+    (a step costs its length times one plus the entered cell's ``penalty``)."""
     ny, nx = free.shape
     gj, gi = g
     best = {s: 0.0}
@@ -479,7 +611,7 @@ def _astar(
             jj, ii = j + dj, i + di
             if not (0 <= jj < ny and 0 <= ii < nx) or not free[jj, ii]:
                 continue
-            new = cost + step
+            new = cost + step * (1.0 + penalty[jj, ii])
             nxt = (jj, ii)
             if new < best.get(nxt, math.inf):
                 best[nxt] = new

@@ -37,7 +37,7 @@ import dataclasses
 import math
 from collections.abc import Callable
 
-from wrra.envs.costmap import LocalMap
+from wrra.envs.costmap import LETHAL_MARGIN_M, LocalMap
 from wrra.envs.llc import Motion, Timeout, back_off, brake, drive, full_turn, turn_to
 from wrra.envs.robot import OdometerPose, PoseSource, Robot
 from wrra.perception.detections import BehaviorResult, Outcome, Pose
@@ -63,8 +63,6 @@ FAILURES: dict[str, str] = {
 _BLOCK_AHEAD_M = 0.1
 #: goToDoor replans when the door's estimated front moves this far (metres).
 _FRONT_MOVED_M = 0.1
-#: Clearance (metres) beside the disc that the laser guard keeps when passing a door.
-_DOOR_CLEARANCE_M = 0.01
 #: A drive may end this far (metres) from a goal that lies inside the inflation.
 _GOAL_SHIFT_M = 0.3
 #: A frontier look point lies this far (metres) short of the beam end it explores.
@@ -73,6 +71,8 @@ _FRONTIER_BACK_M = 1.0
 _MAX_FRONTIER_VISITS = 6
 #: Unless the door's wall was seen, goToDoor first heads this far (metres) from it.
 _APPROACH_M = 2.0
+#: Hits this close (metres) to a door's centre along its normal are its own wall.
+_JAMB_M = 0.2
 #: goToDoor refines its goal at most this many times.
 _MAX_REFINES = 6
 
@@ -106,7 +106,7 @@ class Controller:
 
     def _new_place(self) -> LocalMap:
         c = self.robot.config
-        return LocalMap(c.robot_radius_m + c.clearance_m)
+        return LocalMap(c.robot_radius_m + c.clearance_m, c.robot_radius_m + LETHAL_MARGIN_M)
 
     # -- behaviors -----------------------------------------------------------------
 
@@ -216,7 +216,8 @@ class Controller:
             (cx, cy), (nx, ny) = frame
             far = _dist(m.pose, (cx, cy)) > _APPROACH_M + depth
             if place.wall_seen(door_id) or not (approach[0] and far):
-                return (cx + nx * depth, cy + ny * depth), (cx, cy), True
+                d = self._front_depth((cx, cy), (nx, ny), depth)
+                return (cx + nx * d, cy + ny * d), (cx, cy), True
             # Until the laser has seen the door's wall, approach the door to see it.
             near = (cx + nx * _APPROACH_M, cy + ny * _APPROACH_M)
             return place.nearest_free(near) or near, (cx, cy), False
@@ -265,7 +266,10 @@ class Controller:
             if frame is None:  # pragma: no cover - the door is known here
                 raise _Failed("not_visible", f"door {door_id!r} was not seen in this place")
             (cx, cy), (nx, ny) = frame
-            target = (cx - nx * c.pass_depth_m, cy - ny * c.pass_depth_m)
+            # The laser saw the next place through the gap: in a shallow one (a 1 m
+            # room) stop in its middle rather than at the opposite wall.
+            depth = self._front_depth((cx, cy), (-nx, -ny), c.pass_depth_m)
+            target = (cx - nx * depth, cy - ny * depth)
             heading = math.atan2(-ny, -nx)
             new_place = self._new_place()
 
@@ -278,10 +282,6 @@ class Controller:
                     self.place = new_place
 
             m.on_tick = watch
-            # Through a door the jambs stand beside the disc's path, within its usual
-            # clearance: the laser guard watches the disc's own width only.
-            m.corridor = c.robot_radius_m + min(c.clearance_m, _DOOR_CLEARANCE_M)
-            m.rescan()
             turn_to(m, heading)
             for attempt in range(c.recovery_attempts + 1):
                 # Through the door's centre, on its axis.
@@ -364,17 +364,26 @@ class Controller:
             status = drive(m, route, stop)
             if status != "stalled":
                 return status
-            if attempt == c.recovery_attempts:
-                break
+            # Marked even after the last attempt: a later behavior goes another way.
             p = m.pose
             ahead = c.robot_radius_m + _BLOCK_AHEAD_M
             m.place.mark_blocked((p.x + ahead * math.cos(p.theta), p.y + ahead * math.sin(p.theta)))
+            if attempt == c.recovery_attempts:
+                break
             m.recoveries.append("back_off")
             back_off(m, c.recovery_back_off_m)
             m.recoveries.append("rotate")
             full_turn(m)
             m.recoveries.append("replan")
         raise _Failed("blocked", f"blocked on the way to {_fmt(goal)}")
+
+    def _front_depth(self, centre: Point, normal: Point, depth: float) -> float:
+        """How far from a door's ``centre`` along ``normal`` to stand: ``depth``, or
+        in a place shallower than twice that, its middle (a 1 m room has no point
+        ``door_front_m`` or ``pass_depth_m`` from a door that the disc fits in)."""
+        c = self.robot.config
+        far = self.place.depth(centre, normal, c.robot_radius_m, _JAMB_M)
+        return min(depth, 0.5 * far)
 
     def _look_around(self, m: Motion, stop: Callable[[], bool] | None = None) -> bool:
         """Turn once around here; True when ``stop()`` fired."""

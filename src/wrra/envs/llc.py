@@ -35,6 +35,11 @@ _TURN_IN_PLACE_RAD = 0.6
 _STEER_GAIN = 3.0
 #: Progress (metres) that resets a drive's stall counter.
 _PROGRESS_M = 0.02
+#: Clearance (metres) beside the disc that the laser guard keeps: the planner may pass
+#: a gap at the robot's radius plus a sliver (a door or a gap beside furniture at the
+#: narrowest width the robot can use), so the guard watches little more than the
+#: disc's own width.
+GUARD_CLEARANCE_M = 0.01
 #: Speed (m/s) when backing off.
 _BACK_OFF_SPEED = 0.2
 
@@ -78,8 +83,8 @@ class Motion:
         self._fwd_sin = np.sin(angles[forward])
         self._forward = np.flatnonzero(forward)
         #: Half width (metres) of the corridor ahead in which the laser guard stops
-        #: for obstacles: the disc plus its clearance.
-        self.corridor = c.robot_radius_m + c.clearance_m
+        #: for obstacles: the disc and a sliver.
+        self.corridor = c.robot_radius_m + min(c.clearance_m, GUARD_CLEARANCE_M)
         self._scans = -1
         self.front_free = c.laser_range_m
         self._front_free_at = 0.0
@@ -111,16 +116,19 @@ class Motion:
             self.seen.setdefault(det.object_id, det)
         here = (p.x, p.y, p.theta)
         for det in robot.doors:
-            self.place.add_door(det.door_id, here, det.bearing, det.range)
+            self.place.add_door(det.door_id, here, det.bearing, det.range, det.facing)
         if robot.laser_scans != self._scans:
             self._scans = robot.laser_scans
             laser = robot.laser
             c = self.config
             self.place.add_scan(here, robot.laser_angles, laser, c.laser_range_m, c.laser_noise_m)
             r = laser[self._forward]
-            ahead = np.where(np.abs(r * self._fwd_sin) < self.corridor, r * self._fwd_cos, np.inf)
-            free = float(ahead.min(initial=c.laser_range_m + c.robot_radius_m))
-            self.front_free = free - c.robot_radius_m
+            side = np.abs(r * self._fwd_sin)
+            # How far the disc drives straight before it touches a hit beside its
+            # path (a hit off-centre touches the disc's rounded front later).
+            reach = r * self._fwd_cos - np.sqrt(np.maximum(c.robot_radius_m**2 - side**2, 0.0))
+            ahead = np.where(side < self.corridor, reach, np.inf)
+            self.front_free = float(ahead.min(initial=c.laser_range_m))
             self._front_free_at = self.path_length
 
     def rescan(self) -> None:

@@ -40,7 +40,7 @@ import numpy as np
 
 from wrra.angles import wrap_angle
 from wrra.envs.config import WorldConfig
-from wrra.envs.geometry import StaticGeometry, static_geometry
+from wrra.envs.geometry import DoorGeometry, StaticGeometry, static_geometry
 from wrra.envs.layout import HouseLayout
 from wrra.envs.sensors import SensorSuite
 from wrra.errors import WrraError
@@ -284,7 +284,7 @@ class World:
         best, best_d = None, math.inf
         for did in self._geo.room_doors.get(self._room, ()):
             dg = self._geo.doors[did]
-            fx, fy = dg.front(self._room, c.door_front_m)
+            fx, fy = dg.front(self._room, self._front_distance(dg))
             dist = math.hypot(fx - x, fy - y)
             if dist > c.at_door_distance_m or dist >= best_d:
                 continue
@@ -292,6 +292,14 @@ class World:
             if abs(wrap_angle(face - th)) <= c.at_door_heading_rad:
                 best, best_d = did, dist
         return best
+
+    def _front_distance(self, dg: DoorGeometry) -> float:
+        """How far from ``dg``'s centre its front lies in the current room:
+        ``door_front_m``, or in a room shallower than twice that (a 1 m room), the
+        middle between the door's wall and the opposite wall's face."""
+        rect = self._geo.rooms[self._room].rect
+        depth = rect.x1 - rect.x0 if dg.axis == "x" else rect.y1 - rect.y0
+        return min(self.config.door_front_m, 0.5 * (depth - self._geo.wall_radius))
 
     def sense(self) -> Percept:
         """Read every sensor now."""
