@@ -90,3 +90,50 @@ def test_a_noisy_reading_near_the_range_is_no_obstacle():
     m.add_scan((0.0, 0.0, 0.0), angles, np.array([4.97, 2.0]), 5.0, noise=0.02)
     assert len(m.points) == 1 and m.points[0] == pytest.approx((0.0, 2.0))
     assert m.frontier((0.0, 0.0), [], 4.0) == pytest.approx((5.0, 0.0))
+
+
+def _gap_map(gap):
+    """A wall across y = 0 from x = -3 to 3 with a ``gap`` wide opening at x = 0."""
+    m = LocalMap(0.3, 0.27)
+    m.add_hits(wall(-3.0, 0.0, -gap / 2, 0.0))
+    m.add_hits(wall(gap / 2, 0.0, 3.0, 0.0))
+    return m
+
+
+def test_a_gap_at_the_narrowest_door_width_is_planned_through_its_middle():
+    from wrra.envs.dimensions import MIN_DOOR_WIDTH
+
+    m = _gap_map(MIN_DOOR_WIDTH)
+    route = m.plan((0.3, -2.0), (-0.2, 2.0))
+    assert route is not None and route[-1] == (-0.2, 2.0)
+    points = np.concatenate([[(0.3, -2.0)], route])
+    hits = m.points
+    # Every leg keeps the lethal radius; where it crosses the wall it is near the middle.
+    for p, q in itertools.pairwise(points):
+        for t in np.linspace(0.0, 1.0, 80):
+            x, y = p + t * (q - p)
+            assert np.hypot(hits[:, 0] - x, hits[:, 1] - y).min() > 0.27 - 0.02
+            if abs(y) < 0.05:
+                assert abs(x) < 0.06
+
+
+def test_a_gap_narrower_than_the_lethal_width_has_no_route():
+    # One hit is kept per cell, so a jamb's end may read up to a cell too far out.
+    m = _gap_map(0.4)
+    assert m.plan((0.0, -2.0), (0.0, 2.0)) is None
+
+
+def test_without_a_lethal_radius_the_inflation_is_a_wall():
+    m = LocalMap(0.3)
+    m.add_hits(wall(-3.0, 0.0, -0.3, 0.0))
+    m.add_hits(wall(0.3, 0.0, 3.0, 0.0))
+    assert m.plan((0.0, -2.0), (0.0, 2.0)) is None  # the 0.6 m gap is within it
+    assert _gap_map(0.6).plan((0.0, -2.0), (0.0, 2.0)) is not None
+
+
+def test_the_depth_before_a_door_is_the_nearest_hit_on_its_axis():
+    m = LocalMap(0.3)
+    m.add_hits(wall(-0.5, 0.95, 0.5, 0.95))  # the opposite wall of a 1 m room
+    m.add_hits(wall(0.6, 0.0, 0.6, 3.0))  # a side wall beside the axis
+    assert m.depth((0.0, 0.0), (0.0, 1.0), 0.25, 0.2) == pytest.approx(0.95)
+    assert m.depth((0.0, 0.0), (0.0, -1.0), 0.25, 0.2) == math.inf

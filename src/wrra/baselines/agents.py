@@ -76,14 +76,20 @@ class OracleAgent:
     objects to end the episode), so its behaviors and path are the best any agent of
     this env can do, up to the behaviors' own motions. The route's length is the ℓ of
     SPL. When the same behavior toward a door fails twice in an episode, it takes the
-    next-best route, without that door.
+    next-best route, without that door. A room of the target class is recognised by
+    the objects seen in it: the oracle heads for the nearest one that holds objects,
+    and gives up a room that two explorations did not recognise.
     """
+
+    #: Explorations of a room of the target class before the oracle tries another.
+    EXPLORATIONS_PER_ROOM = 2
 
     def __init__(self) -> None:
         self._last: Atom | None = None
         self._last_door: str | None = None
         self._failures: dict[tuple[str | None, Atom], int] = {}
         self._avoid: set[str] = set()
+        self._explored: dict[str, int] = {}
 
     def __call__(self, env: Any, situation: Situation, valid: tuple[Atom, ...]) -> Atom:
         base = env.unwrapped
@@ -91,7 +97,7 @@ class OracleAgent:
         here = base.world.current_room()
         if result is None and self._last is not None and base.world.total_ticks == 0:
             self._last, self._last_door = None, None  # a new episode
-            self._failures, self._avoid = {}, set()
+            self._failures, self._avoid, self._explored = {}, set(), {}
         if result is not None and result.failure is not None and self._last is not None:
             key = (here, self._last)
             self._failures[key] = self._failures.get(key, 0) + 1
@@ -102,13 +108,32 @@ class OracleAgent:
             return EXPLORATION
         pose = base.world.pose
         layout = replace(base.layout, start=Start(here, (pose.x, pose.y, pose.theta)))
+        layout = self._recognisable(layout)
         try:
             route = oracle_route(layout, avoid=frozenset(self._avoid))
         except LayoutError:  # no route without the failed doors: try them again
             self._avoid = set()
             route = oracle_route(layout)
         self._last, self._last_door = self._choose(base, route, valid)
+        if self._last == EXPLORATION and here is not None:
+            self._explored[here] = self._explored.get(here, 0) + 1
         return self._last
+
+    def _recognisable(self, layout: Any) -> Any:
+        """``layout`` with the target class taken from the rooms that cannot end the
+        episode (no object in them, or explored enough without being recognised),
+        unless that leaves none."""
+        furnished = {o.room for o in layout.objects}
+        targets = [r for r in layout.rooms if r.room_class == layout.target]
+        hopeless = {
+            r.id
+            for r in targets
+            if r.id not in furnished or self._explored.get(r.id, 0) >= self.EXPLORATIONS_PER_ROOM
+        }
+        if not hopeless or len(hopeless) == len(targets):
+            return layout
+        rooms = tuple(replace(r, room_class="") if r.id in hopeless else r for r in layout.rooms)
+        return replace(layout, rooms=rooms)
 
     @staticmethod
     def _choose(base: Any, route: Any, valid: tuple[Atom, ...]) -> tuple[Atom, str | None]:

@@ -446,9 +446,12 @@ class LocalMap:
         inflation: plus half a cell's diagonal)."""
         exempt = self.inflation_m + CELL_M
         infl = self.inflation_m
-        if lethal >= infl:
+        tight = lethal < infl
+        if not tight:
             lethal = infl + _CELL_DOUBT_M
-        free = dist >= lethal
+        # Below the inflation a cell counts when a point of it may keep the lethal
+        # radius: a 0.6 m gap need not be centred on a cell (see _centred).
+        free = dist >= (lethal - 0.5 * CELL_M if tight else lethal)
         i0, j0 = window[0], window[1]
         ny, nx = free.shape
 
@@ -475,9 +478,14 @@ class LocalMap:
         if cells is None:
             return None
         points = [((i0 + i + 0.5) * CELL_M, (j0 + j + 0.5) * CELL_M) for j, i in cells]
-        # On the inflation's grid every cell has room (hits rounded to cells).
-        tight = lethal < infl
-        room = [min(float(dist[j, i]), infl) if tight else infl for j, i in cells]
+        if tight:
+            centred = self._centred(points, [float(dist[j, i]) for j, i in cells])
+            if centred is None:
+                return None
+            points, room = centred
+        else:
+            # On the inflation's grid every cell has room (hits rounded to cells).
+            room = [infl] * len(points)
         way: list[Point] = []
         anchor, anchor_exempt = start, exempt
         prev, low = points[0], room[0]
@@ -490,6 +498,30 @@ class LocalMap:
         if not self.clear(anchor, goal, anchor_exempt, self._margin(low)):
             way.append(prev)
         return (*way, goal)
+
+    def _centred(
+        self, points: list[Point], dist: list[float]
+    ) -> tuple[list[Point], list[float]] | None:
+        """Each path cell's centre moved, within its cell, to the point farthest from
+        the hits where it lies within the inflation, with the distance each keeps;
+        ``None`` when a cell holds no point clear of the lethal radius."""
+        infl = self.inflation_m
+        tight = [k for k, d in enumerate(dist) if d < infl]
+        if not tight:
+            return points, [min(d, infl) for d in dist]
+        tree = cKDTree(self.points)
+        offsets = np.linspace(-0.4, 0.4, 5) * CELL_M
+        ox, oy = (a.ravel() for a in np.meshgrid(offsets, offsets))
+        points, room = list(points), [min(d, infl) for d in dist]
+        for k in tight:
+            cand = np.stack([points[k][0] + ox, points[k][1] + oy], 1)
+            d, _ = tree.query(cand)
+            best = int(np.argmax(d))
+            if d[best] < self.lethal_m:
+                return None
+            points[k] = (float(cand[best, 0]), float(cand[best, 1]))
+            room[k] = min(float(d[best]), infl)
+        return points, room
 
     def _margin(self, room: float) -> float:
         """The margin a shortcut keeps where the path it replaces had ``room``."""

@@ -235,7 +235,13 @@ class Controller:
                         return False
                     return new[2] != final or (final and math.dist(new[0], aim) > _FRONT_MOVED_M)
 
-                if self._navigate(m, aim, moved) != "stopped":
+                try:
+                    status = self._navigate(m, aim, moved)
+                except _Failed:
+                    if final:
+                        raise
+                    status = "failed"  # no way to the approach point: go to the front
+                if status != "stopped":
                     if final:
                         break
                     approach[0] = False  # there, and the wall still unseen: guess
@@ -364,10 +370,16 @@ class Controller:
             status = drive(m, route, stop)
             if status != "stalled":
                 return status
-            # Marked even after the last attempt: a later behavior goes another way.
-            p = m.pose
-            ahead = c.robot_radius_m + _BLOCK_AHEAD_M
-            m.place.mark_blocked((p.x + ahead * math.cos(p.theta), p.y + ahead * math.sin(p.theta)))
+            # Something the laser does not show stopped the robot: mark it (even after
+            # the last attempt, so that a later behavior goes another way). When the
+            # laser guard stopped it, the obstacle is mapped already, and a mark
+            # could close the only passage beside it.
+            if m.free_ahead() > c.stop_distance_m:
+                p = m.pose
+                ahead = c.robot_radius_m + _BLOCK_AHEAD_M
+                m.place.mark_blocked(
+                    (p.x + ahead * math.cos(p.theta), p.y + ahead * math.sin(p.theta))
+                )
             if attempt == c.recovery_attempts:
                 break
             m.recoveries.append("back_off")

@@ -7,7 +7,8 @@ For each house of a generator family, :func:`run_solvability` draws the layout (
 OracleAgent`) and one of the paper's hand-written policy in
 :class:`~wrra.envs.house_env.HouseEnv`; an episode that does not reach the target
 room counts as *failed*, with the house and the reason (the last behavior failure,
-or how the episode ended). ``wrra bench solvability`` prints the report.
+or how the episode ended; and when every room of the target class is empty, so that
+no agent can recognise one, that too). ``wrra bench solvability`` prints the report.
 """
 
 from __future__ import annotations
@@ -88,6 +89,18 @@ def _episode(env: Any, agent: Any, seed: int) -> tuple[bool, str, int]:
     return False, end + (f" (last failure {last_failure})" if last_failure else ""), steps
 
 
+def _empty_target(layout: Any) -> str:
+    """Why no room of the target class can be recognised, or ``""``: a room is
+    recognised by the objects seen in it, so a layout whose target rooms are all
+    empty cannot be solved (validation does not reject it yet)."""
+    rooms = layout.rooms_of_class(layout.target)
+    furnished = {o.room for o in layout.objects}
+    if any(r.id in furnished for r in rooms):
+        return ""
+    names = ", ".join(repr(r.id) for r in rooms)
+    return f"no room of class {layout.target!r} holds an object (empty: {names})"
+
+
 def run_solvability(
     family: str, houses: int, *, start: int = 0, max_behaviors: int = 60
 ) -> SolvabilityReport:
@@ -119,9 +132,12 @@ def run_solvability(
             continue
         env = HouseEnv(layout=layout, max_behaviors=max_behaviors)
         agents = {"oracle": OracleAgent(), "paper": PolicyAgent(PaperPolicy(), seed=house)}
+        empty = _empty_target(layout)
         for name in AGENTS:
             ok, reason, steps = _episode(env, agents[name], seed=house)
             status = "solved" if ok else "failed"
+            if not ok and empty:
+                reason += f"; {empty}"
             results.append(HouseResult(house, layout.name, name, status, reason, steps))
         env.close()
     return SolvabilityReport(family, houses, tuple(results))
