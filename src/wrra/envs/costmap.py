@@ -393,7 +393,9 @@ class LocalMap:
         t = np.clip((rx * dx + ry * dy) / length2, 0.0, 1.0) if length2 > 0 else np.zeros(len(b))
         closest = np.hypot(rx - t * dx, ry - t * dy)
         start = np.hypot(rx, ry)
-        margin = self.inflation_m + 0.5 * CELL_M
+        # The spot lies at an obstacle's edge: the lethal radius, so that a spot on
+        # furniture beside the only passage (0.6 m wide) does not close it.
+        margin = self.lethal_m
         return not bool(((closest < margin) & (closest < start - 1e-9)).any())
 
     def nearest_free(
@@ -479,7 +481,7 @@ class LocalMap:
             return None
         points = [((i0 + i + 0.5) * CELL_M, (j0 + j + 0.5) * CELL_M) for j, i in cells]
         if tight:
-            centred = self._centred(points, [float(dist[j, i]) for j, i in cells])
+            centred = self._centred(points, [float(dist[j, i]) for j, i in cells], start)
             if centred is None:
                 return None
             points, room = centred
@@ -500,11 +502,12 @@ class LocalMap:
         return (*way, goal)
 
     def _centred(
-        self, points: list[Point], dist: list[float]
+        self, points: list[Point], dist: list[float], start: Point
     ) -> tuple[list[Point], list[float]] | None:
         """Each path cell's centre moved, within its cell, to the point farthest from
         the hits where it lies within the inflation, with the distance each keeps;
-        ``None`` when a cell holds no point clear of the lethal radius."""
+        ``None`` when a cell holds no point clear of the lethal radius (but near
+        ``start``, where the robot stands already)."""
         infl = self.inflation_m
         tight = [k for k, d in enumerate(dist) if d < infl]
         if not tight:
@@ -517,7 +520,7 @@ class LocalMap:
             cand = np.stack([points[k][0] + ox, points[k][1] + oy], 1)
             d, _ = tree.query(cand)
             best = int(np.argmax(d))
-            if d[best] < self.lethal_m:
+            if d[best] < self.lethal_m and math.dist(points[k], start) > infl:
                 return None
             points[k] = (float(cand[best, 0]), float(cand[best, 1]))
             room[k] = min(float(d[best]), infl)

@@ -17,10 +17,18 @@ from collections import Counter
 from dataclasses import dataclass
 from typing import Any
 
+from wrra.envs.layout import HouseLayout
 from wrra.errors import LayoutError
 from wrra.markdown import markdown_table
 
-__all__ = ["AGENTS", "HouseResult", "SolvabilityReport", "format_report", "run_solvability"]
+__all__ = [
+    "AGENTS",
+    "HouseResult",
+    "SolvabilityReport",
+    "empty_target_reason",
+    "format_report",
+    "run_solvability",
+]
 
 #: The agents every valid house is tried with.
 AGENTS: tuple[str, ...] = ("oracle", "paper")
@@ -89,7 +97,7 @@ def _episode(env: Any, agent: Any, seed: int) -> tuple[bool, str, int]:
     return False, end + (f" (last failure {last_failure})" if last_failure else ""), steps
 
 
-def _empty_target(layout: Any) -> str:
+def empty_target_reason(layout: HouseLayout) -> str:
     """Why no room of the target class can be recognised, or ``""``: a room is
     recognised by the objects seen in it, so a layout whose target rooms are all
     empty cannot be solved (validation does not reject it yet)."""
@@ -132,7 +140,7 @@ def run_solvability(
             continue
         env = HouseEnv(layout=layout, max_behaviors=max_behaviors)
         agents = {"oracle": OracleAgent(), "paper": PolicyAgent(PaperPolicy(), seed=house)}
-        empty = _empty_target(layout)
+        empty = empty_target_reason(layout)
         for name in AGENTS:
             ok, reason, steps = _episode(env, agents[name], seed=house)
             status = "solved" if ok else "failed"
