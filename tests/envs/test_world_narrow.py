@@ -1,0 +1,68 @@
+"""The behaviors in a house at the stress limits: a 1 m wide room, whose doors have
+no front point ``door_front_m`` away that the disc fits in, behind a door at the
+narrowest width."""
+
+from __future__ import annotations
+
+import math
+
+from wrra.envs.dimensions import MIN_DOOR_WIDTH
+from wrra.envs.hlc import Controller
+from wrra.envs.layout import Door, HouseLayout, HouseObject, Rect, Room, Start
+from wrra.envs.world import World
+
+
+def narrow_house() -> HouseLayout:
+    """Room a = [0,1]x[0,5] (1 m wide) with door d1 in its long side to b = [1,4]x[0,5];
+    a sideboard along a's outer wall leaves a passage of ``MIN_DOOR_WIDTH`` between
+    the start and the door."""
+    inner = 0.05  # half the wall's thickness
+    depth = 1.0 - 2 * inner - MIN_DOOR_WIDTH
+    sideboard = HouseObject(
+        "sideboard1", "Sideboard", "a", (inner + depth / 2, 3.8, 0.0), (depth, 0.6)
+    )
+    return HouseLayout(
+        "narrow",
+        (Room("a", "Hallway", Rect(0, 0, 1, 5)), Room("b", "Kitchen", Rect(1, 0, 4, 5))),
+        (Door("d1", ("a", "b"), (1.0, 2.45), MIN_DOOR_WIDTH),),
+        (sideboard,),
+        Start("a", (0.6, 4.6, -math.pi / 2)),
+        "Kitchen",
+    )
+
+
+def test_go_to_a_door_of_a_one_metre_room_stops_mid_room_and_passes():
+    world = World(narrow_house())
+    robot = Controller(world)
+    assert robot.find_door().succeeded
+    went = robot.go_to_door("d1")
+    assert went.succeeded, went.message
+    # Mid-room: the middle between the door's wall and the opposite wall's face.
+    assert abs(world.pose.x - 0.475) < world.config.at_door_distance_m
+    assert abs(world.pose.y - 2.45) < 0.1
+    passed = robot.pass_door("d1")
+    assert passed.succeeded, passed.message
+    assert world.current_room() == "b"
+
+
+def test_the_front_of_a_door_in_a_deep_room_is_door_front_m_away():
+    layout = narrow_house()
+    c = World(layout).config
+    deep = HouseLayout(
+        layout.name,
+        layout.rooms,
+        layout.doors,
+        (),
+        Start("b", (1.0 + c.door_front_m, 2.45, math.pi)),
+        "Hallway",
+    )
+    assert World(deep).at_door() == "d1"
+    beside = HouseLayout(
+        layout.name,
+        layout.rooms,
+        layout.doors,
+        (),
+        Start("b", (1.0 + c.door_front_m + 0.3, 2.45, math.pi)),
+        "Hallway",
+    )
+    assert World(beside).at_door() is None
