@@ -27,6 +27,15 @@ WEDGE = HouseObject("box1", "Sideboard", "a", (1.65, 1.0, 0.0), (0.8, 1.4))
 STUCK = WorldConfig(drive_max_force_n=1e-3)
 
 
+#: Four pieces of furniture around (1.5, 1.2) in room a of ``two_doors``: no way out.
+PEN = (
+    HouseObject("w1", "Sideboard", "a", (0.7, 1.2, 0.0), (0.2, 1.8)),
+    HouseObject("w2", "Sideboard", "a", (2.3, 1.2, 0.0), (0.2, 1.8)),
+    HouseObject("w3", "Sideboard", "a", (1.5, 2.0, 0.0), (1.4, 0.2)),
+    HouseObject("w4", "Sideboard", "a", (1.5, 0.4, 0.0), (1.4, 0.2)),
+)
+
+
 def test_a_robot_wedged_against_furniture_gets_out():
     world = World(two_doors([WEDGE], start=(1.0, 1.0, 0.0)))
     robot = Controller(world)
@@ -71,9 +80,8 @@ def test_every_failure_reason_is_reachable():
     record(Controller(World(two_doors(), WorldConfig(explore_max_ticks=5))).explore())
     # blocked: the drive is too weak to move the robot.
     record(Controller(World(two_doors(start=(2.0, 2.0, 0.0)), STUCK)).go_to_door("d1"))
-    # no_route: furniture stands on the door's front point.
-    block = HouseObject("box1", "Sideboard", "a", (3.3, 1.0, 0.0), (0.5, 1.6))
-    record(Controller(World(two_doors([block], start=(1.5, 1.0, 0.0)))).go_to_door("d1"))
+    # no_route: furniture pens the robot in.
+    record(Controller(World(two_doors(PEN, start=(1.5, 1.2, 0.0)))).go_to_door("d1"))
     # not_visible: a door never seen here; not_at_door: seen, but far from its front.
     robot = Controller(World(two_doors(start=(2.0, 2.0, math.pi))))
     record(robot.go_to_door("d1"))
@@ -168,9 +176,8 @@ def test_phantom_obstacles_are_cleared_before_no_route():
 
 
 def test_a_real_obstacle_survives_the_clearing_and_fails_no_route():
-    # Furniture on the door's front point: the laser maps it again after clearing.
-    block = HouseObject("box1", "Sideboard", "a", (3.3, 1.0, 0.0), (0.5, 1.6))
-    robot = Controller(World(two_doors([block], start=(1.5, 1.0, 0.0))))
+    # Furniture pens the robot in: the laser maps it again after clearing.
+    robot = Controller(World(two_doors(PEN, start=(1.5, 1.2, 0.0))))
     result = robot.go_to_door("d1")
     assert result.failure == "no_route"
     steps = robot.last_motion.recoveries
@@ -178,7 +185,7 @@ def test_a_real_obstacle_survives_the_clearing_and_fails_no_route():
     assert steps.count("clear_costmap") == 1
     k = steps.index("clear_costmap")
     assert steps[k : k + 3] == ["clear_costmap", "rotate", "replan"]
-    assert not robot.place.clearance_free((3.3, 1.0))
+    assert not robot.place.clearance_free((2.3, 1.2))
 
 
 def test_clearing_keeps_blocked_spots_and_restarts_door_estimates():

@@ -255,3 +255,11 @@ def test_a_deep_chain_of_entities_is_refused(tmp_path, order):
     path = tmp_path / "chain.rdf"
     path.write_text(_doc("\n".join(decls), ""), encoding="utf-8")
     _refused(path, f"nests entities deeper than {MAX_ENTITY_DEPTH}")
+
+
+@pytest.mark.timeout(30)
+def test_an_unknown_xml_encoding_is_a_knowledge_base_error(tmp_path) -> None:
+    path = tmp_path / "odd.rdf"
+    path.write_bytes(b'<?xml version="1.0" encoding="bogus"?><rdf:RDF/>')
+    with pytest.raises(KnowledgeBaseError, match=r"odd\.rdf: malformed RDF.*unknown encoding"):
+        OmicsKB.from_rdf(path)

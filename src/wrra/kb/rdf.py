@@ -101,7 +101,7 @@ def _parse(path: Path):
             check_rdf_xml(data)
         except UnsafeXMLError as exc:
             raise KnowledgeBaseError(f"{path}: refused RDF/XML: {exc}") from None
-        except ExpatError as exc:
+        except (ExpatError, LookupError) as exc:  # LookupError: an unknown encoding
             raise KnowledgeBaseError(f"{path}: malformed RDF ({name}): {exc}") from None
     graph = rdflib.Graph()
     try:
