@@ -20,12 +20,12 @@ from wrra.bench.learning import (
 )
 from wrra.bench.protocol import TransferProtocol
 from wrra.bench.runner import BACKENDS
+from wrra.bench.solvability import format_report, run_solvability
 from wrra.bench.transfer import run_transfer_benchmark
 from wrra.commands._checks import check_output_dir, non_negative_int, positive_int
 from wrra.commands.bench_perception import add_perception_parser, run_perception_command
 from wrra.envs.bench import run_world_benchmark
 from wrra.envs.presets import load_layout
-from wrra.envs.solvability import format_report, run_solvability
 from wrra.errors import CommandError, ConfigError, LayoutError, WrraError
 from wrra.kb.bench import format_table, run_kb_benchmark
 from wrra.markdown import markdown_table

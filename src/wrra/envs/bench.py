@@ -24,7 +24,12 @@ from typing import Any
 import numpy as np
 
 from wrra.envs.config import WorldConfig
+from wrra.envs.hlc import Controller
 from wrra.envs.layout import HouseLayout
+from wrra.envs.oracle import oracle_route
+from wrra.envs.presets import load_preset
+from wrra.envs.world import World
+from wrra.navigation.flat_features import FlatFeatures
 
 __all__ = ["run_world_benchmark"]
 
@@ -45,7 +50,6 @@ def _time_per_call(fn: Any, calls: int, repeats: int, *args: Any) -> float:
 
 def _behavior_cycle(world: Any, layout: HouseLayout, route: tuple[str, ...]) -> list[Any]:
     """One pass along ``route``: per door find it, go to it, pass it, explore."""
-    from wrra.envs.hlc import Controller
 
     robot = Controller(world)
     results = []
@@ -88,7 +92,6 @@ def _vector_rows(env_id: str, steps: int, seed: int) -> list[dict[str, Any]]:
     import gymnasium
 
     import wrra  # noqa: F401  (registers the ids)
-    from wrra.navigation.flat_features import FlatFeatures
 
     def make() -> gymnasium.Env:
         return FlatFeatures(gymnasium.make(env_id))
@@ -150,9 +153,6 @@ def run_world_benchmark(
         ``behaviors_per_s``, ``ticks_per_behavior`` and ``outcomes``; then the
         vector rows with ``steps_per_s`` and ``ratio`` (to one env).
     """
-    from wrra.envs.oracle import oracle_route
-    from wrra.envs.presets import load_preset
-    from wrra.envs.world import World
 
     layout = load_preset(preset) if isinstance(preset, str) else preset
     cfg = config if config is not None else WorldConfig()

@@ -17,9 +17,13 @@ from collections import Counter
 from dataclasses import dataclass
 from typing import Any
 
+from wrra.baselines.agents import OracleAgent, PolicyAgent
+from wrra.envs.generator import FAMILIES, generate_layout
+from wrra.envs.house_env import HouseEnv
 from wrra.envs.layout import HouseLayout
 from wrra.errors import LayoutError
 from wrra.markdown import markdown_table
+from wrra.navigation.paper_policy import PaperPolicy
 
 __all__ = [
     "AGENTS",
@@ -123,10 +127,6 @@ def run_solvability(
     Raises:
         LayoutError: ``family`` is not a generator family.
     """
-    from wrra.baselines.agents import OracleAgent, PolicyAgent
-    from wrra.envs.generator import FAMILIES, generate_layout
-    from wrra.envs.house_env import HouseEnv
-    from wrra.navigation.paper_policy import PaperPolicy
 
     if family not in FAMILIES:
         raise LayoutError(f"family: unknown family {family!r} (families: {', '.join(FAMILIES)})")

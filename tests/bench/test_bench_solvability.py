@@ -8,19 +8,19 @@ from dataclasses import replace
 import pytest
 
 from wrra.baselines.agents import OracleAgent
-from wrra.cli import main
-from wrra.envs.generator import generate_layout
-from wrra.envs.hlc import Controller
-from wrra.envs.house_env import HouseEnv
-from wrra.envs.oracle import oracle_route
-from wrra.envs.presets import PRESETS, load_preset
-from wrra.envs.solvability import (
+from wrra.bench.solvability import (
     HouseResult,
     SolvabilityReport,
     empty_target_reason,
     format_report,
     run_solvability,
 )
+from wrra.cli import main
+from wrra.envs.generator import generate_layout
+from wrra.envs.hlc import Controller
+from wrra.envs.house_env import HouseEnv
+from wrra.envs.oracle import oracle_route
+from wrra.envs.presets import PRESETS, load_preset
 from wrra.envs.world import World
 
 
