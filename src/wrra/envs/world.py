@@ -175,7 +175,7 @@ class World:
             s.elasticity = 0.0
             shapes.append(s)
         for o in self.layout.objects:
-            poly = pymunk.Poly(static, list(o.corners()) if hasattr(o, "corners") else _corners(o))
+            poly = pymunk.Poly(static, list(o.corners()))
             poly.friction = 0.0
             poly.elasticity = 0.0
             shapes.append(poly)
@@ -477,13 +477,3 @@ class _BodyIO:
         self.angle = lambda: get_angle(b)
         self.set_velocity = lambda vel: set_vel(c, vel)
         self.set_spin = lambda w: set_spin(c, w)
-
-
-def _corners(o: Any) -> list[tuple[float, float]]:
-    x, y, th = o.pose
-    hw, hd = o.footprint[0] / 2.0, o.footprint[1] / 2.0
-    c, s = math.cos(th), math.sin(th)
-    return [
-        (x + c * u - s * v, y + s * u + c * v)
-        for u, v in ((-hw, -hd), (hw, -hd), (hw, hd), (-hw, hd))
-    ]
