@@ -233,3 +233,94 @@ def test_detections_are_stamped_with_the_odometer_reading():
     percept = world.sense()
     assert percept.objects[0].origin == percept.pose
     assert percept.pose != world.pose  # it drifted
+
+
+# -- cheap sensing equals full sensing at the room's edges and in door gaps ---------
+
+
+def _door_poses(layout_, geo, rng):
+    """Poses in front of every door, in its gap and on its jambs, with the room they
+    are in (each of the door's rooms whose closed rectangle holds the centre)."""
+    poses = []
+    for door in layout_.doors:
+        dg = geo.doors[door.id]
+        tx, ty = (0.0, 1.0) if dg.axis == "x" else (1.0, 0.0)
+        for room in dg.rooms:
+            nx, ny = dg.normal_into(room)
+            for depth in (0.0, 0.03, 0.25, 0.6):
+                for lateral in (-0.5, -0.3, 0.0, 0.3, 0.5):
+                    x = dg.center[0] + nx * depth + tx * lateral * dg.width
+                    y = dg.center[1] + ny * depth + ty * lateral * dg.width
+                    if layout_.room(room).rect.contains(x, y):
+                        poses.append((room, x, y, float(rng.uniform(-math.pi, math.pi))))
+    return poses
+
+
+def _assert_frames_equal(a, b, where):
+    assert [(d.object_id, d.camera) for d in a.objects] == [
+        (d.object_id, d.camera) for d in b.objects
+    ], where
+    for p, q in zip(a.objects, b.objects, strict=True):
+        assert p.bearing == pytest.approx(q.bearing, abs=1e-9), where
+        assert p.range == pytest.approx(q.range, abs=1e-9), where
+    assert [d.door_id for d in a.doors] == [d.door_id for d in b.doors], where
+    np.testing.assert_allclose(a.laser, b.laser, atol=1e-9, err_msg=str(where))
+
+
+@pytest.mark.parametrize(
+    ("family", "seed"), [("eval", 4), ("eval", 6), ("stress", 2), ("large", 1)]
+)
+def test_cheap_sensing_equals_full_sensing_in_door_gaps_and_at_edges(family, seed):
+    from wrra.envs.generator import generate_layout
+
+    house = generate_layout(seed, family=family)
+    cfg = WorldConfig()
+    geo = World(house, cfg).geometry
+    cheap = SensorSuite(cfg, geo, ())
+    full = SensorSuite(cfg, geo, (), full=True)
+    rng = np.random.default_rng(seed)
+    poses = _door_poses(house, geo, rng)
+    for room in house.rooms:
+        r = room.rect
+        for _ in range(4):  # random, and hugging the edges (inside the wall's zone)
+            poses.append(
+                (room.id, rng.uniform(r.x0, r.x1), rng.uniform(r.y0, r.y1), rng.uniform(-3, 3))
+            )
+            poses.append((room.id, r.x0 + 0.02, rng.uniform(r.y0, r.y1), rng.uniform(-3, 3)))
+            poses.append((room.id, rng.uniform(r.x0, r.x1), r.y1 - 0.02, rng.uniform(-3, 3)))
+    seen_far = 0
+    for where in poses:
+        room, x, y, th = where
+        view = geo.view(room)
+        kw = {"laser": True, "objects": True, "doors": True, "false_ids": [0]}
+        a = cheap.read(view, x, y, th, rng, **kw)
+        b = full.read(view, x, y, th, rng, **kw)
+        _assert_frames_equal(a, b, where)
+        seen_far += sum(geo.objects[geo.object_index[d.object_id]].room != room for d in a.objects)
+    assert seen_far > 0  # sight lines through door gaps were part of the comparison
+
+
+def test_sight_lines_through_walls_are_not_cast():
+    # Room a's objects seen from room b: only those in the door's angle are candidates.
+    objs = [box("n", "a", 1.0, 3.5), box("s", "a", 1.0, 0.5), box("m", "a", 2.0, 2.0)]
+    world = World(layout(objs, start=(6.0, 2.0, math.pi)))
+    geo = world.geometry
+    suite = SensorSuite(world.config, geo, ())
+    view = geo.view("b")
+    vi = suite._index(view)
+    suite.read(
+        view,
+        6.0,
+        2.0,
+        math.pi,
+        np.random.default_rng(0),
+        laser=False,
+        objects=True,
+        doors=True,
+        false_ids=[0],
+    )
+    owners = {
+        geo.objects[k].id for k in view.point_owner[suite._far_candidates(vi, view, 6.0, 2.0)]
+    }
+    assert owners == {"m"}
+    assert {o.object_id for o in world.sense().objects} == {"m"}

@@ -3,9 +3,11 @@
 Figures from one run (``wrra bench world`` and ``benchmarks/bench_world.py`` print
 them):
 
-* the reference: one bare ``space.step`` of the world's own space (walls, furniture,
+* the reference: one bare physics step of the world's own space (walls, furniture,
   the robot and its drive joints), nothing else, averaged over states taken along
-  the behavior cycle below;
+  the behavior cycle below. It is the call the world's tick makes
+  (:func:`wrra.envs.world.physics_step`: chipmunk's ``cpSpaceStep``, without the
+  Python bookkeeping of pymunk's ``Space.step`` around it);
 * one world tick without sensors and one with every sensor at its configured rate,
   replaying the velocity commands of the behavior cycle below;
 * whole behaviors on a preset: an oracle-like cycle of ``find_door``,
@@ -17,10 +19,12 @@ them):
 
 from __future__ import annotations
 
+import functools
 import pickle
 import time
 from typing import Any
 
+import gymnasium
 import numpy as np
 
 from wrra.envs.config import WorldConfig
@@ -28,10 +32,10 @@ from wrra.envs.hlc import Controller
 from wrra.envs.layout import HouseLayout
 from wrra.envs.oracle import oracle_route
 from wrra.envs.presets import load_preset
-from wrra.envs.world import World
+from wrra.envs.world import World, physics_step
 from wrra.navigation.flat_features import FlatFeatures
 
-__all__ = ["run_world_benchmark"]
+__all__ = ["lockstep_ceiling", "run_world_benchmark"]
 
 #: The bare-step reference is timed at a state every this many ticks of the cycle.
 _REFERENCE_EVERY = 50
@@ -87,42 +91,96 @@ def _replay_ticks(snapshot: bytes, commands: list[tuple[float, float]], repeats:
     return best
 
 
+class _StepClock(gymnasium.Wrapper):
+    """Counts the CPU seconds its env spends in ``step`` and ``reset`` (read in a
+    vector env's worker through ``get_attr("cpu_s")``)."""
+
+    def __init__(self, env: gymnasium.Env) -> None:
+        super().__init__(env)
+        self.cpu_s = 0.0
+
+    def step(self, action: Any) -> Any:
+        t0 = time.process_time()
+        out = self.env.step(action)
+        self.cpu_s += time.process_time() - t0
+        return out
+
+    def reset(self, **kwargs: Any) -> Any:
+        t0 = time.process_time()
+        out = self.env.reset(**kwargs)
+        self.cpu_s += time.process_time() - t0
+        return out
+
+
+def _make_flat_env(env_id: str) -> gymnasium.Env:
+    return _StepClock(FlatFeatures(gymnasium.make(env_id)))
+
+
+def lockstep_ceiling(durations: np.ndarray) -> float:
+    """The speed-up two lockstep workers can reach at most with these step times.
+
+    ``AsyncVectorEnv.step`` returns when both workers finished, so a vector step
+    costs the longer of two env steps; pairing the measured steps two by two gives
+    ``2 * mean(step) / mean(max(pair))``.
+    """
+    n = len(durations) // 2 * 2
+    if n < 2:
+        return 2.0
+    pairs = durations[:n].reshape(-1, 2)
+    return float(2.0 * pairs.mean() / pairs.max(axis=1).mean())
+
+
 def _vector_rows(env_id: str, steps: int, seed: int) -> list[dict[str, Any]]:
-    """Env steps per second: one env here, and AsyncVectorEnv with two workers."""
-    import gymnasium
+    """Env steps per second: one env here, and AsyncVectorEnv with two workers.
 
-    import wrra  # noqa: F401  (registers the ids)
-
-    def make() -> gymnasium.Env:
-        return FlatFeatures(gymnasium.make(env_id))
-
+    Besides the two rates, the rows say what bounds the second: the lockstep ceiling
+    from the one env's step times (``AsyncVectorEnv`` waits for the slower worker
+    every step, and a step is a whole behavior, from a few ticks to a thousand), and
+    the share of two cores the workers got (``cpu_share``: their CPU seconds over
+    twice the wall time; below 1 when other processes held the cores).
+    """
     rng = np.random.default_rng(seed)
 
     def choose(mask: np.ndarray) -> int:
         return int(rng.choice(np.flatnonzero(mask))) if mask.any() else 0
 
-    env = make()
+    env = _make_flat_env(env_id)
     _, info = env.reset(seed=seed)
-    t0 = time.perf_counter()
-    for _ in range(steps):
+    durations = np.empty(steps)
+    t_start = time.perf_counter()
+    for i in range(steps):
+        t0 = time.perf_counter()
         _, _, term, trunc, info = env.step(choose(info["action_mask"]))
         if term or trunc:
             _, info = env.reset()
-    one = steps / (time.perf_counter() - t0)
+        durations[i] = time.perf_counter() - t0
+    one = steps / (time.perf_counter() - t_start)
     env.close()
-    vec = gymnasium.vector.AsyncVectorEnv([make, make])
+    vec = gymnasium.vector.AsyncVectorEnv([functools.partial(_make_flat_env, env_id)] * 2)
     try:
         _, infos = vec.reset(seed=seed)
         vec.step(np.array([choose(m) for m in infos["action_mask"]]))  # workers warm
+        cpu0 = sum(vec.get_attr("cpu_s"))
         t0 = time.perf_counter()
         for _ in range(steps // 2):
             _, _, _, _, infos = vec.step(np.array([choose(m) for m in infos["action_mask"]]))
-        two = 2 * (steps // 2) / (time.perf_counter() - t0)
+        wall = time.perf_counter() - t0
+        cpu = sum(vec.get_attr("cpu_s")) - cpu0
+        two = 2 * (steps // 2) / wall
     finally:
         vec.close()
     return [
         {"case": f"{env_id} env steps/s, one env", "steps_per_s": one, "ratio": 1.0},
-        {"case": "AsyncVectorEnv, 2 workers", "steps_per_s": two, "ratio": two / one},
+        {
+            "case": "AsyncVectorEnv, 2 workers",
+            "steps_per_s": two,
+            "ratio": two / one,
+            "cpu_share": cpu / (2.0 * wall),
+        },
+        {
+            "case": "AsyncVectorEnv, 2 workers: lockstep ceiling from one env's step times",
+            "ratio": lockstep_ceiling(durations),
+        },
     ]
 
 
@@ -180,7 +238,10 @@ def run_world_benchmark(
     calls = max(1, ticks // len(states))
     bare = float(
         np.mean(
-            [_time_per_call(pickle.loads(state).space.step, calls, repeats, h) for state in states]
+            [
+                _time_per_call(physics_step(pickle.loads(state).space, h), calls, repeats)
+                for state in states
+            ]
         )
     )
     tick = _replay_ticks(snapshot, commands, repeats)
@@ -202,7 +263,11 @@ def run_world_benchmark(
         if rate > best_rate:
             best_rate, ticks_per, outcomes = rate, n_ticks / done, counts
     rows = [
-        {"case": "bare space.step", "us_per_call": bare * 1e6, "ratio": 1.0},
+        {
+            "case": "bare space.step (chipmunk's cpSpaceStep)",
+            "us_per_call": bare * 1e6,
+            "ratio": 1.0,
+        },
         {
             "case": f"world tick ({cfg.substeps} substep, no sensors)",
             "us_per_call": tick_quiet * 1e6,

@@ -9,7 +9,7 @@ vectorized slab test casts all rays of a sensor frame against all boxes at once 
 of one pymunk query per ray.
 
 Per room, a :class:`RoomView` keeps only what a ray starting in that room can reach:
-the boxes and objects of the rooms at most two doors away that lie within sensor range.
+the boxes and objects that lie within sensor range of it.
 """
 
 from __future__ import annotations
@@ -129,7 +129,7 @@ class RoomView:
 
     ``local`` holds the boxes that can cut a ray between two points of this room (its
     own walls and furniture); ``reach`` every box a ray from this room can meet
-    (through at most two door gaps, within sensor range).
+    (within sensor range, through any door gaps).
     """
 
     room: str
@@ -212,13 +212,20 @@ class StaticGeometry:
         return np.stack([c[:, 0] - ex, c[:, 1] - ey, c[:, 0] + ex, c[:, 1] + ey], axis=1)
 
     def _room_view(self, rid: str, max_range: float) -> RoomView:
-        # Rooms a ray from inside ``rid`` may reach through at most two door gaps.
-        near = {rid}
-        for _ in range(2):
-            near |= {self.doors[d].other(q) for q in sorted(near) for d in self.room_doors[q]}
+        # Rooms a ray from inside ``rid`` may reach: every room within sensor range
+        # (a sight line can pass any number of aligned door gaps, and from a door gap
+        # itself it is already past the first).
         rect = self.rooms[rid].rect
         pad = self.wall_radius + 1e-6
         reach = (rect.x0 - max_range, rect.y0 - max_range, rect.x1 + max_range, rect.y1 + max_range)
+        near = {
+            q
+            for q, room in self.rooms.items()
+            if room.rect.x0 <= reach[2]
+            and room.rect.x1 >= reach[0]
+            and room.rect.y0 <= reach[3]
+            and room.rect.y1 >= reach[1]
+        }
         aabb = self._box_aabbs()
         keep = np.zeros(len(aabb), dtype=bool)
         for q in near:

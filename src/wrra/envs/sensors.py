@@ -29,6 +29,7 @@ import numpy as np
 from wrra.angles import wrap_angle
 from wrra.envs.config import WorldConfig
 from wrra.envs.geometry import Boxes, RoomView, StaticGeometry, hit_times
+from wrra.envs.layout_types import Rect
 from wrra.perception.detections import DoorDetection, ObjectDetection, Pose, SensorFrame
 
 __all__ = ["Frame", "SensorSuite", "camera_names"]
@@ -37,6 +38,9 @@ __all__ = ["Frame", "SensorSuite", "camera_names"]
 #: since the last one; only without noise, where a new frame would read the same.
 SKIP_TOLERANCE_M = 1e-6
 SKIP_TOLERANCE_RAD = 1e-6
+#: A sight line counts as crossing a wall only this far (metres) inside the wall's
+#: extent along the room's edge; nearer a door jamb it is cast.
+_OPENING_MARGIN_M = 1e-6
 
 
 def camera_names(offsets: tuple[float, ...]) -> tuple[str, ...]:
@@ -119,8 +123,8 @@ class SensorSuite:
         self.noisy_detection = c.detection_probability < 1.0
         self._here: tuple[float, float, str] | None = None
         self._rel = self._fov_min = self._in_range = np.zeros((0, 0))
-        self._point_clear = np.zeros(0, dtype=np.int8)
-        self._door_clear = np.zeros(0, dtype=np.int8)
+        self._visible: np.ndarray | None = None
+        self._indices: dict[str, _ViewIndex] = {}
         self.noisy_values = c.range_noise_m > 0 or c.bearing_noise_rad > 0
         self.noisy_odometry = (
             c.odometer_noise_m > 0 or c.odometer_noise_rad > 0 or c.odometer_turn_noise_rad > 0
@@ -241,14 +245,13 @@ class SensorSuite:
         stamp: Pose | None = None,
     ) -> Frame:
         c = self.config
+        vi = self._index(view)
         origin = np.array((x, y))
         if self.full or (x, y, view.room) != self._here:
             # What depends on the position only is kept while the robot turns in place:
-            # offsets to the targets, field-of-view thresholds, and each sight line,
-            # computed when first needed (1 clear, 0 hidden, -1 not yet known).
+            # offsets to the targets, field-of-view thresholds and the sight lines
+            # (``_visible``: in range and in sight, cast when a camera first needs it).
             self._here = (x, y, view.room)
-            self._point_clear = np.full(len(view.points), -1, dtype=np.int8)
-            self._door_clear = np.full(len(view.door_points), -1, dtype=np.int8)
             rel = view.targets - origin
             dist = np.hypot(rel[:, 0], rel[:, 1])[:, None]
             self._rel, self._fov_min, self._in_range = (
@@ -256,6 +259,9 @@ class SensorSuite:
                 dist * self.axis_cos,
                 dist <= self.axis_range,
             )
+            self._visible = None
+        cams = (objects or doors) and len(view.targets) > 0
+        sight = cams and self._visible is None
         # Pass 1 against the room's own walls and furniture: laser beams, sight lines to
         # this room's objects and to its door markers. Pass 2 against every reachable
         # box: the beams that left the room and sight lines to other rooms' objects.
@@ -267,28 +273,13 @@ class SensorSuite:
             beams = self.beam_local @ np.array(((ct, st), (-st, ct)))
             rays1.append(beams)
             n_laser = len(beams)
-        in_view = cam = rel = loc = far = door_view = door_todo = None
-        n_points = len(view.points)
-        if (objects and n_points) or (doors and len(view.door_points)):
-            # One pass over the object footprint points and door markers: columns are
-            # the object cameras, then the door camera.
-            rel = self._rel
-            axes = np.array(((ct, -st), (st, ct))) @ self.axes
-            infov = (rel @ axes >= self._fov_min) & self._in_range
-            if objects and n_points:
-                obj_fov = infov[:n_points, :-1]
-                in_view = np.flatnonzero(obj_fov.any(axis=1))
-                cam = np.argmax(obj_fov, axis=1)
-                todo = in_view[self._point_clear[in_view] < 0]
-                is_local = view.point_local[todo]
-                loc, far = todo[is_local], todo[~is_local]
-                rays1.append(rel[loc])
-            if doors and len(view.door_points):
-                door_view = np.flatnonzero(infov[n_points:, -1])
-                door_todo = door_view[self._door_clear[door_view] < 0]
-                rays1.append(rel[n_points + door_todo])
-        rays = np.concatenate(rays1) if len(rays1) > 1 else rays1[0] if rays1 else np.zeros((0, 2))
-        tt = hit_times(view.local, origin, rays)
+        if sight and len(vi.pass1):
+            rays1.append(self._rel[vi.pass1])
+        tt = (
+            hit_times(view.local, origin, rays1[0] if len(rays1) == 1 else np.concatenate(rays1))
+            if rays1
+            else np.ones((0, 0))
+        )
 
         laser_out = None
         n_escaped = 0
@@ -299,18 +290,22 @@ class SensorSuite:
             # a wall box of this room may run on past it, behind another room's box.
             hx = x + laser_out * beams[:, 0]
             hy = y + laser_out * beams[:, 1]
-            r = view.rect
-            pad = self.geometry.wall_radius + 1e-6
-            inside = (
-                (hx >= r.x0 - pad) & (hx <= r.x1 + pad) & (hy >= r.y0 - pad) & (hy <= r.y1 + pad)
-            )
+            cx, cy, hw, hh = vi.padded
+            inside = (np.abs(hx - cx) <= hw) & (np.abs(hy - cy) <= hh)
             escaped = np.flatnonzero((laser_out >= 1.0) | ~inside)
             n_escaped = len(escaped)
-            rays2.append(beams[escaped])
-        if far is not None and len(far):
-            rays2.append(rel[far])
-        n2 = sum(len(r) for r in rays2)
-        tt2 = hit_times(view.reach, origin, np.concatenate(rays2)) if n2 else np.ones((0, 0))
+            if n_escaped:
+                rays2.append(beams[escaped])
+        far = None
+        if sight and len(vi.far):
+            far = self._far_candidates(vi, view, x, y)
+            if len(far):
+                rays2.append(self._rel[far])
+        tt2 = (
+            hit_times(view.reach, origin, rays2[0] if len(rays2) == 1 else np.concatenate(rays2))
+            if rays2
+            else np.ones((0, 0))
+        )
         if laser_out is not None:
             if n_escaped:
                 laser_out[escaped] = tt2[:n_escaped].min(axis=1, initial=1.0)
@@ -318,35 +313,101 @@ class SensorSuite:
             if c.laser_noise_m > 0:
                 noise = rng.normal(0.0, c.laser_noise_m, n_laser)
                 laser_out = np.clip(laser_out + noise, 0.0, c.laser_range_m)
+        if sight:
+            self._visible = (
+                self._in_range
+                & self._sight_lines(vi, view, tt[n_laser:], far, tt2[n_escaped:])[:, None]
+            )
+        vis = None
+        if cams:
+            # Columns: the object cameras, then the door camera.
+            axes = np.array(((ct, -st), (st, ct))) @ self.axes
+            vis = (self._rel @ axes >= self._fov_min) & self._visible
         obj_out: tuple[ObjectDetection, ...] | None = None
-        row = n_laser
         if objects:
             seen: dict[int, int] = {}
-            if in_view is not None:
-                for sub, sel, start in ((tt, loc, row), (tt2, far, n_escaped)):
-                    if len(sel):
-                        # A footprint point lies inside its own box: it is in sight
-                        # when that box is the first one its sight line enters.
-                        first = sub[start : start + len(sel)].argmin(axis=1)
-                        self._point_clear[sel] = first == view.point_column[sel]
-                row += len(loc)
-                clear = in_view[self._point_clear[in_view] == 1]
-                owners = view.point_owner[clear].tolist()
-                for owner, k in zip(owners, cam[clear].tolist(), strict=True):
-                    seen[owner] = min(seen.get(owner, k), k)
+            if vis is not None and vi.n_points:
+                # Per object (its footprint points are consecutive): which cameras see
+                # any of its points; it is reported by the first of them.
+                per_obj = np.logical_or.reduceat(vis[: vi.n_points, :-1], vi.obj_starts, axis=0)
+                rows = np.flatnonzero(per_obj.any(axis=1))
+                if len(rows):
+                    seen = dict(
+                        zip(
+                            vi.obj_owner[rows].tolist(),
+                            per_obj[rows].argmax(axis=1).tolist(),
+                            strict=True,
+                        )
+                    )
             obj_out = self._object_detections(seen, x, y, th, rng, false_ids, stamp)
         door_out: tuple[DoorDetection, ...] | None = None
         if doors:
             visible: list[int] = []
-            if door_view is not None:
-                if len(door_todo):
-                    # Only walls hide a door marker.
-                    block = tt[row : row + len(door_todo), : view.local.n_walls]
-                    self._door_clear[door_todo] = block.min(axis=1, initial=1.0) >= 1.0
-                clear = door_view[self._door_clear[door_view] == 1]
-                visible = sorted(set(view.door_point_owner[clear].tolist()))
+            if vis is not None and vi.n_door_points:
+                per_door = np.logical_or.reduceat(vis[vi.n_points :, -1], vi.door_starts)
+                visible = vi.door_owner[np.flatnonzero(per_door)].tolist()
             door_out = self._door_detections(view, visible, x, y, th, rng, stamp)
         return Frame(obj_out, door_out, laser_out)
+
+    def _sight_lines(
+        self,
+        vi: _ViewIndex,
+        view: RoomView,
+        tt: np.ndarray,
+        far: np.ndarray | None,
+        tt2: np.ndarray,
+    ) -> np.ndarray:
+        """Which targets are in sight from here, from the hit times of their rays.
+
+        A footprint point lies inside its own box: it is in sight when that box is the
+        first one its sight line enters. Only walls hide a door marker.
+        """
+        clear = np.zeros(len(view.targets), dtype=bool)
+        n_loc = len(vi.local)
+        if n_loc:
+            clear[vi.local] = tt[:n_loc].argmin(axis=1) == vi.local_col
+        if vi.n_door_points:
+            walls = tt[n_loc:, : view.local.n_walls]
+            clear[vi.n_points :] = walls.min(axis=1, initial=1.0) >= 1.0
+        if far is not None and len(far):
+            clear[far] = tt2.argmin(axis=1) == view.point_column[far]
+        return clear
+
+    def _far_candidates(self, vi: _ViewIndex, view: RoomView, x: float, y: float) -> np.ndarray:
+        """The other rooms' object points whose sight line from ``(x, y)`` can leave
+        the room: those within the angle of one of its wall openings.
+
+        From a point strictly inside the room, a sight line to a point outside it
+        leaves the room's rectangle once; where a wall covers the crossing, that wall
+        is entered before the object's own box (which lies outside the room), so the
+        point is hidden whatever else lies on the line. The lines through an opening
+        (a door gap, widened by a margin) are the ones that need casting.
+        """
+        r = view.rect
+        if not (r.x0 < x < r.x1 and r.y0 < y < r.y1):
+            return vi.far
+        if not vi.openings:
+            return vi.far[vi.far_always]
+        cols = []
+        for (ax, ay), (bx, by) in vi.openings:
+            ux, uy, wx, wy = ax - x, ay - y, bx - x, by - y
+            if ux * wy - uy * wx < 0:
+                ux, uy, wx, wy = wx, wy, ux, uy
+            # d lies in the cone from u counter-clockwise to w: u x d >= 0, d x w >= 0.
+            cols.append((-uy, ux))
+            cols.append((wy, -wx))
+        normals = np.array(cols).T
+        side = self._rel[vi.far] @ normals >= 0.0
+        ok = side.reshape(len(vi.far), -1, 2).all(axis=2).any(axis=1) | vi.far_always
+        return vi.far[ok]
+
+    def _index(self, view: RoomView) -> _ViewIndex:
+        """The static index arrays of ``view`` (built once per room)."""
+        vi = self._indices.get(view.room)
+        if vi is None or vi.view is not view:
+            vi = _ViewIndex.build(view, self.geometry, local_only=self.full)
+            self._indices[view.room] = vi
+        return vi
 
     # -- odometry --------------------------------------------------------------
 
@@ -481,6 +542,123 @@ class SensorSuite:
             facing = wrap_angle(facing)
             out.append(DoorDetection(did, b, r, facing, door.width, stamp))
         return tuple(out)
+
+
+@dataclass(frozen=True, eq=False)
+class _ViewIndex:
+    """Index arrays of one room view that a frame needs, fixed by the static geometry.
+
+    ``local``/``far``: positions in ``view.points`` of this room's and of other rooms'
+    object points, with the column of each owner's box in ``view.local`` /
+    ``view.reach``; ``pass1``: the targets cast against ``view.local`` (this room's
+    points, then every door marker). ``obj_starts``/``door_starts`` start each
+    object's (door's) run of consecutive points. ``openings``: the parts of the room's
+    boundary that no wall covers, as segments widened by a margin; ``far_always``:
+    far points whose object's box reaches into the room (always cast).
+    """
+
+    view: RoomView
+    n_points: int
+    n_door_points: int
+    local: np.ndarray
+    local_col: np.ndarray
+    far: np.ndarray
+    far_always: np.ndarray
+    pass1: np.ndarray
+    obj_starts: np.ndarray
+    obj_owner: np.ndarray
+    door_starts: np.ndarray
+    door_owner: np.ndarray
+    openings: tuple[tuple[tuple[float, float], tuple[float, float]], ...]
+    padded: tuple[float, float, float, float]
+
+    @classmethod
+    def build(cls, view: RoomView, geo: StaticGeometry, *, local_only: bool) -> _ViewIndex:
+        n_points, n_doors = len(view.points), len(view.door_points)
+        is_local = np.ones(n_points, dtype=bool) if local_only else view.point_local
+        local = np.flatnonzero(is_local)
+        far = np.flatnonzero(~is_local)
+        r = view.rect
+        far_always = np.array(
+            [_box_meets_rect(geo.objects[int(k)], r) for k in view.point_owner[far]],
+            dtype=bool,
+        )
+        owner = view.point_owner
+        obj_starts = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]]) if n_points else owner
+        downer = view.door_point_owner
+        door_starts = np.flatnonzero(np.r_[True, downer[1:] != downer[:-1]]) if n_doors else downer
+        if len(set(owner[obj_starts].tolist())) != len(obj_starts):
+            raise ValueError(f"room {view.room!r}: an object's points are not consecutive")
+        pad = geo.wall_radius + 1e-6
+        return cls(
+            view=view,
+            n_points=n_points,
+            n_door_points=n_doors,
+            local=local,
+            local_col=view.point_column[local],
+            far=far,
+            far_always=far_always,
+            pass1=np.concatenate([local, n_points + np.arange(n_doors)]),
+            obj_starts=obj_starts,
+            obj_owner=owner[obj_starts],
+            door_starts=door_starts,
+            door_owner=downer[door_starts],
+            openings=() if local_only else _openings(r, geo),
+            padded=(
+                (r.x0 + r.x1) / 2,
+                (r.y0 + r.y1) / 2,
+                (r.x1 - r.x0) / 2 + pad,
+                (r.y1 - r.y0) / 2 + pad,
+            ),
+        )
+
+
+def _box_meets_rect(obj: object, r: Rect) -> bool:
+    """Whether an object's footprint box reaches into the closed rectangle ``r``."""
+    x, y, th = obj.pose  # type: ignore[attr-defined]
+    w, d = obj.footprint  # type: ignore[attr-defined]
+    c, s = abs(math.cos(th)), abs(math.sin(th))
+    ex, ey = c * w / 2 + s * d / 2, s * w / 2 + c * d / 2
+    return x - ex <= r.x1 and x + ex >= r.x0 and y - ey <= r.y1 and y + ey >= r.y0
+
+
+def _openings(
+    r: Rect, geo: StaticGeometry
+) -> tuple[tuple[tuple[float, float], tuple[float, float]], ...]:
+    """The parts of ``r``'s boundary that no wall box covers along the edge's line,
+    each widened by :data:`_OPENING_MARGIN_M` at both ends."""
+    rad, walls = geo.wall_radius, geo.walls
+    out = []
+    # (edge at constant x?, the edge's coordinate, its extent along the edge)
+    for vertical, at, a, b in (
+        (True, r.x0, r.y0, r.y1),
+        (True, r.x1, r.y0, r.y1),
+        (False, r.y0, r.x0, r.x1),
+        (False, r.y1, r.x0, r.x1),
+    ):
+        fixed = (walls[:, 0], walls[:, 2]) if vertical else (walls[:, 1], walls[:, 3])
+        run = (walls[:, 1], walls[:, 3]) if vertical else (walls[:, 0], walls[:, 2])
+        on = (np.abs(fixed[0] - at) < 1e-9) & (np.abs(fixed[1] - at) < 1e-9)
+        covered = sorted(
+            (min(p, q) - rad, max(p, q) + rad)
+            for p, q in zip(run[0][on].tolist(), run[1][on].tolist(), strict=True)
+        )
+        gaps, start = [], a
+        for c0, c1 in covered:
+            if c0 > start:
+                gaps.append((start, min(c0, b)))
+            start = max(start, c1)
+        if start < b:
+            gaps.append((start, b))
+        m = _OPENING_MARGIN_M
+        for lo, hi in gaps:
+            if hi <= lo:
+                continue
+            if vertical:
+                out.append(((at, lo - m), (at, hi + m)))
+            else:
+                out.append(((lo - m, at), (hi + m, at)))
+    return tuple(out)
 
 
 def _restamp(detections: tuple | None, stamp: Pose) -> tuple | None:

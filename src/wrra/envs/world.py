@@ -32,8 +32,10 @@ its public sensor readings, velocity command and :meth:`World.tick` form the
 
 from __future__ import annotations
 
+import functools
 import math
 from array import array
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -51,7 +53,7 @@ from wrra.perception.detections import (
     Pose,
 )
 
-__all__ = ["World"]
+__all__ = ["World", "physics_step"]
 
 
 class World:
@@ -137,6 +139,7 @@ class World:
         )
         self._next_frame = min((t // p + 1) * p for p in self._periods)
         self._space, self._body, self._control = self._build_space()
+        self._step = physics_step(self._space, self._h)
         self._io = _BodyIO(self._body, self._control)
         # What the control body was last set to (see _pull).
         self._aim_v = self._aim_w = 0.0
@@ -220,10 +223,10 @@ class World:
         if w != 0.0:
             self._turned = True
         if self._substeps == 1:
-            self._space.step(self._h)
+            self._step()
         else:
             for _ in range(self._substeps):
-                self._space.step(self._h)
+                self._step()
 
     def __getstate__(self) -> dict[str, Any]:
         return {k: v for k, v in self.__dict__.items() if k not in _DERIVED}
@@ -444,8 +447,26 @@ _DERIVED = frozenset(
     {"_geo", "_sensors", "_body", "_control", "_window", "_p_obj", "_p_door", "_p_laser"}
     | {"_p_odom", "_h", "_dv", "_dw", "_vmax", "_wmax", "_next_frame", "_room_box", "_space"}
     | {"_substeps", "_io", "_aim_v", "_aim_w", "_turned", "_odom_live", "_odom_at"}
-    | {"_periods"}
+    | {"_periods", "_step"}
 )
+
+
+def physics_step(space: Any, h: float) -> Callable[[], None]:
+    """One bare physics step of ``space`` by ``h`` seconds, as a call without arguments.
+
+    It calls chipmunk's ``cpSpaceStep`` through pymunk's cffi binding when pymunk
+    exposes it: ``Space.step`` adds Python bookkeeping around it (mass checks, shapes
+    added or removed during the step, post-step callbacks) that costs about as much as
+    the step itself here and that the world never needs, since nothing is added or
+    removed while it steps. Otherwise it is ``space.step``.
+    """
+    try:
+        from pymunk._chipmunk_cffi import lib
+
+        raw, step = space._space, lib.cpSpaceStep
+    except (ImportError, AttributeError):  # another pymunk: the public way
+        return functools.partial(space.step, h)
+    return functools.partial(step, raw, h)
 
 
 class _BodyIO:
