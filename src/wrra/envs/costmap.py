@@ -164,7 +164,7 @@ class LocalMap:
         if not len(points):
             return
         points = np.asarray(points, dtype=float)
-        keys = _cell_keys(np.floor(points / CELL_M).astype(np.int64))
+        keys = np.floor(points / CELL_M).astype(np.int64) @ _KEY_WEIGHTS + _KEY_BASE
         # One point per obstacle cell keeps the clearance checks short.
         cells = self._cells
         keep = []
@@ -189,16 +189,17 @@ class LocalMap:
         robot has not seen the end of). A beam within three standard deviations
         ``noise`` of the range counts as one that hit nothing."""
         hit = ranges < max_range - max(1e-6, 3.0 * noise)
-        if not hit.all():
-            a = pose[2] + angles[~hit]
-            self._open.append(
-                np.stack([pose[0] + max_range * np.cos(a), pose[1] + max_range * np.sin(a)], 1)
-            )
-        if not hit.any():
-            return
-        a = pose[2] + angles[hit]
-        r = ranges[hit]
-        self.add_hits(np.stack([pose[0] + r * np.cos(a), pose[1] + r * np.sin(a)], axis=1))
+        a = pose[2] + angles
+        # Every beam's end at once: its range where it hit, else the full range.
+        r = np.where(hit, ranges, max_range)
+        ends = np.empty((len(a), 2))
+        ends[:, 0] = pose[0] + r * np.cos(a)
+        ends[:, 1] = pose[1] + r * np.sin(a)
+        n_hit = int(np.count_nonzero(hit))
+        if n_hit < len(hit):
+            self._open.append(ends[~hit] if n_hit else ends)
+        if n_hit:
+            self.add_hits(ends[hit] if n_hit < len(hit) else ends)
 
     def mark_blocked(self, point: Point) -> None:
         """Mark ``point`` as an obstacle: recovery found the way blocked there. Unlike
@@ -657,6 +658,9 @@ class LocalMap:
 #: Cell indices are offset and packed into one integer key (|index| < 2**20 cells).
 _KEY_OFFSET = 2**20
 _KEY_SPAN = 2**21
+#: :func:`_cell_keys` as one product: ``cells @ _KEY_WEIGHTS + _KEY_BASE``.
+_KEY_WEIGHTS = np.array([_KEY_SPAN, 1], dtype=np.int64)
+_KEY_BASE = _KEY_OFFSET * _KEY_SPAN + _KEY_OFFSET
 
 
 def _cell_keys(cells: np.ndarray) -> np.ndarray:

@@ -22,6 +22,7 @@ noise-free default consumes no randomness.
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -323,15 +324,20 @@ class SensorSuite:
             # Columns: the object cameras, then the door camera.
             axes = np.array(((ct, -st), (st, ct))) @ self.axes
             vis = (self._rel @ axes >= self._fov_min) & self._visible
+        groups = None
+        if vis is not None and len(vi.group_starts):
+            # Per object (its footprint points are consecutive) and per door (its
+            # markers): which cameras see any of its points.
+            groups = np.logical_or.reduceat(vis, vi.group_starts, axis=0)
+        n_obj = len(vi.obj_starts)
         obj_out: tuple[ObjectDetection, ...] | None = None
         if objects:
             seen: dict[int, int] = {}
-            if vis is not None and vi.n_points:
-                # Per object (its footprint points are consecutive): which cameras see
-                # any of its points; it is reported by the first of them.
-                per_obj = np.logical_or.reduceat(vis[: vi.n_points, :-1], vi.obj_starts, axis=0)
-                rows = np.flatnonzero(per_obj.any(axis=1))
+            if groups is not None and n_obj:
+                per_obj = groups[:n_obj, :-1]
+                rows = per_obj.any(axis=1).nonzero()[0]
                 if len(rows):
+                    # An object is reported by the first camera that sees it.
                     seen = dict(
                         zip(
                             vi.obj_owner[rows].tolist(),
@@ -343,9 +349,8 @@ class SensorSuite:
         door_out: tuple[DoorDetection, ...] | None = None
         if doors:
             visible: list[int] = []
-            if vis is not None and vi.n_door_points:
-                per_door = np.logical_or.reduceat(vis[vi.n_points :, -1], vi.door_starts)
-                visible = vi.door_owner[np.flatnonzero(per_door)].tolist()
+            if groups is not None and vi.n_door_points:
+                visible = vi.door_owner[groups[n_obj:, -1].nonzero()[0]].tolist()
             door_out = self._door_detections(view, visible, x, y, th, rng, stamp)
         return Frame(obj_out, door_out, laser_out)
 
@@ -405,7 +410,12 @@ class SensorSuite:
         """The static index arrays of ``view`` (built once per room)."""
         vi = self._indices.get(view.room)
         if vi is None or vi.view is not view:
-            vi = _ViewIndex.build(view, self.geometry, local_only=self.full)
+            # Shared by every suite of this geometry (a new world per episode).
+            shared = _VIEW_INDICES.setdefault(self.geometry, {})
+            key = (view.room, self.full)
+            vi = shared.get(key)
+            if vi is None or vi.view is not view:
+                vi = shared[key] = _ViewIndex.build(view, self.geometry, local_only=self.full)
             self._indices[view.room] = vi
         return vi
 
@@ -552,7 +562,8 @@ class _ViewIndex:
     object points, with the column of each owner's box in ``view.local`` /
     ``view.reach``; ``pass1``: the targets cast against ``view.local`` (this room's
     points, then every door marker). ``obj_starts``/``door_starts`` start each
-    object's (door's) run of consecutive points. ``openings``: the parts of the room's
+    object's (door's) run of consecutive points; ``group_starts`` are both, as rows of
+    ``view.targets``. ``openings``: the parts of the room's
     boundary that no wall covers, as segments widened by a margin; ``far_always``:
     far points whose object's box reaches into the room (always cast).
     """
@@ -569,6 +580,7 @@ class _ViewIndex:
     obj_owner: np.ndarray
     door_starts: np.ndarray
     door_owner: np.ndarray
+    group_starts: np.ndarray
     openings: tuple[tuple[tuple[float, float], tuple[float, float]], ...]
     padded: tuple[float, float, float, float]
 
@@ -603,6 +615,7 @@ class _ViewIndex:
             obj_owner=owner[obj_starts],
             door_starts=door_starts,
             door_owner=downer[door_starts],
+            group_starts=np.concatenate([obj_starts, n_points + door_starts]).astype(np.int64),
             openings=() if local_only else _openings(r, geo),
             padded=(
                 (r.x0 + r.x1) / 2,
@@ -611,6 +624,12 @@ class _ViewIndex:
                 (r.y1 - r.y0) / 2 + pad,
             ),
         )
+
+
+#: The view indices of each static geometry, per (room, full sensing).
+_VIEW_INDICES: weakref.WeakKeyDictionary[StaticGeometry, dict[tuple[str, bool], _ViewIndex]] = (
+    weakref.WeakKeyDictionary()
+)
 
 
 def _box_meets_rect(obj: object, r: Rect) -> bool:
