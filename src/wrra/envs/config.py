@@ -6,7 +6,12 @@ the 0.30 m between its centre and a wall's centre line on contact, so contacts a
 found long before the body could cross a 0.10 m wall. The drive is a kinematic
 control body pulling the robot through a pivot joint and a gear joint of bounded
 force and torque (pymunk's way for top-down vehicles), so the contact solver weighs
-every commanded velocity against the walls before positions are integrated.
+every commanded velocity against the walls before positions are integrated. One
+physics step per tick is enough: sub-steps would refine only contacts, which the solver
+already finds several steps ahead (the wall-pushing and no-tunnelling tests hold at this
+step), and each sub-step costs one more bare step in every tick. 20 Hz is also the rate
+ROS move_base runs its controller at by default (``controller_frequency``). When
+``substeps`` is raised, ``wrra bench world`` counts the bare steps of all of them.
 
 The cameras run at 10/3 Hz (every 6th tick): turning at 1.5 rad/s moves the view
 0.45 rad per frame, so every direction stays in the cameras' 70° (1.22 rad) and 90°
