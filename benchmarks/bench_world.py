@@ -31,8 +31,10 @@ def main() -> None:
     for row in rows:
         if "us_per_call" in row:
             cost = f"{row['us_per_call']:>10.1f}"
-        else:
+        elif "steps_per_s" in row:
             cost = f"{row['steps_per_s']:>6.1f}/s "
+        else:  # the lockstep ceiling: a ratio only
+            cost = " " * 10
         print(f"{row['case']:<60} {cost} {row['ratio']:>8.2f}")
     beh = next(r for r in rows if "behaviors_per_s" in r)
     print(

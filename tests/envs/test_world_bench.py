@@ -14,7 +14,8 @@ from wrra.envs.bench import lockstep_ceiling, run_world_benchmark
 def test_world_benchmark_reports_ticks_behaviors_and_vector_envs():
     rows = run_world_benchmark(ticks=50, behaviors=8, repeats=1, vector_steps=4)
     cases = [r["case"] for r in rows]
-    assert cases[0].startswith("bare space.step") and rows[0]["ratio"] == 1.0
+    assert cases[0] == "bare space.step" and rows[0]["ratio"] == 1.0
+    assert cases[1].startswith("bare cpSpaceStep")
     assert any("no sensors" in c for c in cases) and any("sensors at rates" in c for c in cases)
     behavior = next(r for r in rows if "behaviors_per_s" in r)
     assert behavior["outcomes"] == {"succeeded": sum(behavior["outcomes"].values())}

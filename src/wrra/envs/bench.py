@@ -3,11 +3,11 @@
 Figures from one run (``wrra bench world`` and ``benchmarks/bench_world.py`` print
 them):
 
-* the reference: one bare physics step of the world's own space (walls, furniture,
+* the reference: one bare ``space.step`` of the world's own space (walls, furniture,
   the robot and its drive joints), nothing else, averaged over states taken along
-  the behavior cycle below. It is the call the world's tick makes
-  (:func:`wrra.envs.world.physics_step`: chipmunk's ``cpSpaceStep``, without the
-  Python bookkeeping of pymunk's ``Space.step`` around it);
+  the behavior cycle below; beside it, the same step without pymunk's Python wrapper
+  (chipmunk's ``cpSpaceStep``, what :func:`wrra.envs.world.physics_step` calls in a
+  tick), as a ratio to it;
 * one world tick without sensors and one with every sensor at its configured rate,
   replaying the velocity commands of the behavior cycle below;
 * whole behaviors on a preset: an oracle-like cycle of ``find_door``,
@@ -206,8 +206,9 @@ def run_world_benchmark(
         vector_steps: Env steps timed for the AsyncVectorEnv rows (none when 0).
 
     Returns:
-        Rows with ``case``, ``us_per_call``, ``ratio`` (to the bare step; for
-        behaviors to the bare steps of their ticks) and, for behaviors,
+        Rows with ``case``, ``us_per_call``, ``ratio`` (to the bare ``space.step``,
+        one per physics sub-step of a tick; for behaviors to the bare steps of their
+        ticks) and, for behaviors,
         ``behaviors_per_s``, ``ticks_per_behavior`` and ``outcomes``; then the
         vector rows with ``steps_per_s`` and ``ratio`` (to one env).
     """
@@ -236,14 +237,17 @@ def run_world_benchmark(
     # cost depends on what lies near the robot), each continuing the robot's motion.
     h = cfg.dt_s / cfg.substeps
     calls = max(1, ticks // len(states))
-    bare = float(
-        np.mean(
-            [
-                _time_per_call(physics_step(pickle.loads(state).space, h), calls, repeats)
-                for state in states
-            ]
-        )
-    )
+
+    def reference(step_of: Any) -> float:
+        per_state = []
+        for state in states:
+            step = step_of(pickle.loads(state).space)
+            step()  # the first step of a rebuilt space also builds its spatial index
+            per_state.append(_time_per_call(step, calls, repeats))
+        return float(np.mean(per_state))
+
+    bare = reference(lambda space: functools.partial(space.step, h))
+    raw = reference(lambda space: physics_step(space, h))
     tick = _replay_ticks(snapshot, commands, repeats)
     tick_quiet = _replay_ticks(quiet, commands, repeats)
     _behavior_cycle(pickle.loads(snapshot), layout, route)  # warm the planner caches
@@ -262,26 +266,29 @@ def run_world_benchmark(
         rate = done / elapsed
         if rate > best_rate:
             best_rate, ticks_per, outcomes = rate, n_ticks / done, counts
+    # Every ratio counts one bare step per physics sub-step of the ticks it covers.
+    per_tick = bare * cfg.substeps
     rows = [
+        {"case": "bare space.step", "us_per_call": bare * 1e6, "ratio": 1.0},
         {
-            "case": "bare space.step (chipmunk's cpSpaceStep)",
-            "us_per_call": bare * 1e6,
-            "ratio": 1.0,
+            "case": "bare cpSpaceStep (the step inside a tick, without pymunk's wrapper)",
+            "us_per_call": raw * 1e6,
+            "ratio": raw / bare,
         },
         {
             "case": f"world tick ({cfg.substeps} substep, no sensors)",
             "us_per_call": tick_quiet * 1e6,
-            "ratio": tick_quiet / bare,
+            "ratio": tick_quiet / per_tick,
         },
         {
             "case": f"world tick ({cfg.substeps} substep, sensors at rates)",
             "us_per_call": tick * 1e6,
-            "ratio": tick / bare,
+            "ratio": tick / per_tick,
         },
         {
             "case": f"behavior on {layout.name!r} (ratio to its ticks' bare steps)",
             "us_per_call": 1e6 / best_rate,
-            "ratio": (1.0 / best_rate) / (bare * ticks_per * cfg.substeps),
+            "ratio": (1.0 / best_rate) / (per_tick * ticks_per),
             "behaviors_per_s": best_rate,
             "ticks_per_behavior": ticks_per,
             "outcomes": outcomes,

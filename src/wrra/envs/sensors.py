@@ -9,6 +9,15 @@ the robot is in; the room views of :class:`~wrra.envs.geometry.RoomView` only na
 the boxes a ray can meet, and ``SensorSuite(..., full=True)`` casts every ray against
 every box of the house instead (the reference the fast path is tested against).
 
+What is cheap and why it reads the same: a sight line depends on the position only,
+so the sight lines to every target are cast once per position and kept while the
+robot turns in place (a turning frame casts only the laser). From inside a room, a
+sight line to another room's object leaves the room's rectangle once, and where a
+wall covers that crossing the wall hides the object; so only the objects within the
+angle of one of the room's wall openings (door gaps, found once from the static
+walls) are cast. A camera frame at the pose of the previous one, without noise, is
+that frame again.
+
 The odometer integrates the true motion with a random-walk error (its reading
 drifts, like wheel odometry: position error grows with the square root of the
 distance driven, heading error with the distance driven and the angle turned).
