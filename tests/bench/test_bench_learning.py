@@ -66,7 +66,7 @@ def test_tiny_transfer_study_reports_each_variant_and_family(tmp_path):
         seeds=1,
         source_episodes=3,
         source_houses=2,
-        eval_houses=1,
+        houses_per_family=1,
         houses=(HAND_WRITTEN_HOUSES[1],),
         target_episodes=6,
         zero_shot_episodes=2,
@@ -77,12 +77,17 @@ def test_tiny_transfer_study_reports_each_variant_and_family(tmp_path):
     assert report.figures["failed_runs"] == 0
     figures = report.figures["variants"]
     assert set(figures) == {"default", "roles-phi", "paper-policy"}
+    # every held-out family is a target, reported on its own, and the hand-written house
+    families = {"eval", "stress", "large", "grid", "grid3x3"}
+    assert set(figures["paper-policy"]) == families
     for variant in ("default", "roles-phi"):
-        assert set(figures[variant]) == {"eval", "grid3x3"}
-        fig = figures[variant]["eval"]
-        assert set(fig) >= {"zero-shot_spl", "transfer_spl", "spl_1_5", "spl_6_10"}
-        assert "spl_11_15" not in fig  # only 6 target episodes
-        assert 0.0 <= fig["spl_1_5"] <= 1.0
+        assert set(figures[variant]) == families
+        for family in families:
+            fig = figures[variant][family]
+            assert set(fig) >= {"zero-shot_spl", "transfer_spl", "spl_1_5", "spl_6_10"}
+            assert "spl_11_15" not in fig  # only 6 target episodes
+            assert 0.0 <= fig["spl_1_5"] <= 1.0
+            assert fig["houses"] == 1
     assert figures["paper-policy"]["grid3x3"]["policy_success"] == 1.0
     text = str(report)
     assert "| roles-phi | grid3x3 (1) |" in text
@@ -95,6 +100,11 @@ def test_tiny_transfer_study_reports_each_variant_and_family(tmp_path):
 def test_unknown_variant_is_refused():
     with pytest.raises(ConfigError, match="unknown variant"):
         run_transfer_study(variants=("nope",), progress=False)
+
+
+def test_the_source_family_is_never_a_target():
+    with pytest.raises(ConfigError, match=r"families \['train'\]: targets come from held-out"):
+        run_transfer_study(families=("eval", "train"), progress=False)
 
 
 def test_hand_written_houses_are_valid_and_solvable():

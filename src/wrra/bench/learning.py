@@ -11,9 +11,10 @@
 :func:`run_transfer_study` (``wrra bench learning --ablation``) is the transfer
 study of the learner's own choices: for each variant of :data:`ABLATION` (the
 default ``SarsaConfig`` with one ingredient switched back), source training on
-``train`` houses, then on held-out houses (``eval`` and hand-written layouts) the
+``train`` houses, then on held-out houses (every held-out generator family,
+``eval``, ``stress``, ``large`` and ``grid``, and hand-written layouts) the
 transferred π_ab alone (sampled, no target learning), ``PaperPolicy`` and
-transfer learning, with success and SPL per window of target episodes.
+transfer learning, with success and SPL per family and window of target episodes.
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ from wrra.bench.metrics import mean_ci, moving_average
 from wrra.bench.protocol import TransferProtocol, make_rounds, run_task
 from wrra.bench.runner import collect_rows, failures, run_tasks
 from wrra.bench.schema import EpisodeRow, rows_from_records
-from wrra.envs.generator import generate_layout
+from wrra.envs.generator import FAMILIES, HELD_OUT_FAMILIES, generate_layout
 from wrra.envs.house_env import HouseEnv
 from wrra.envs.presets import load_layout
 from wrra.errors import ConfigError
@@ -283,6 +284,7 @@ ABLATION: dict[str, tuple[tuple[str, Any], ...]] = {
     "optimistic-q-ab": (("q_abstract_init", 0.0),),
     "constant-ground-init": (("ground_init", "constant"),),
     "uniform-exploration": (("exploration", "uniform"),),
+    "prior-softmax-ground": (("ground_policy", "prior_softmax"),),
     "before": (
         ("q_abstract_init", 0.0),
         ("ground_init", "constant"),
@@ -307,7 +309,8 @@ WINDOWS: tuple[tuple[int, int], ...] = ((1, 5), (6, 10), (11, 15), (16, 20), (21
 class StudyTask:
     """One run of the study: a variant's source training (``house == ""``), or its
     zero-shot and transfer runs on one house, or ``PaperPolicy`` on one house
-    (``variant == "paper-policy"``). ``house`` is ``"eval/<index>"`` or a layout path."""
+    (``variant == "paper-policy"``). ``house`` is ``"<family>/<seed>"`` of a generator
+    family or a layout path."""
 
     variant: str
     sarsa: tuple[tuple[str, Any], ...]
@@ -321,9 +324,18 @@ class StudyTask:
     max_behaviors: int = 60
 
 
+def _generated(house: str) -> tuple[str, int] | None:
+    """(family, seed) of a ``"<family>/<seed>"`` house, None for a layout path."""
+    family, _, seed = house.partition("/")
+    if family in FAMILIES and seed.isdigit():
+        return family, int(seed)
+    return None
+
+
 def _study_layout(house: str):
-    if house.startswith("eval/"):
-        return generate_layout(int(house.split("/")[1]), family="eval")
+    generated = _generated(house)
+    if generated is not None:
+        return generate_layout(generated[1], family=generated[0])
     return load_layout(house)
 
 
@@ -360,7 +372,7 @@ def run_study_task(task: StudyTask) -> list[EpisodeRow]:
         agent.save(policy_path, q_path)
         return _study_rows(task, f"{task.variant}/source", "train", records, 0.0, "source")
     layout = _study_layout(task.house)
-    name = task.house if task.house.startswith("eval/") else layout.name
+    name = task.house if _generated(task.house) else layout.name
     env = HouseEnv(layout=layout, max_behaviors=task.max_behaviors)
     oracle = oracle_path_length(layout, task.max_behaviors)
     n = max(task.target_episodes, task.zero_shot_episodes)
@@ -451,8 +463,10 @@ def run_transfer_study(
     seeds: int = 1,
     source_episodes: int = 300,
     source_houses: int = 40,
-    eval_houses: int = 10,
+    houses_per_family: int = 10,
     houses: tuple[str, ...] = HAND_WRITTEN_HOUSES,
+    families: tuple[str, ...] = HELD_OUT_FAMILIES,
+    first_house: int = 0,
     target_episodes: int = 30,
     zero_shot_episodes: int = 10,
     jobs: int = 1,
@@ -463,13 +477,24 @@ def run_transfer_study(
     """Source training, then π_ab alone, ``PaperPolicy`` and transfer learning on
     held-out houses, for each variant of :data:`ABLATION` named in ``variants``.
 
+    The targets are the houses of seeds ``first_house`` to ``first_house +
+    houses_per_family - 1`` of each of ``families`` (held-out families only: the
+    source houses are ``train``'s), then the layout files ``houses``.
+
     Raises:
-        ConfigError: an unknown variant.
+        ConfigError: an unknown variant, or a family that is not held out.
     """
     unknown = [v for v in variants if v not in ABLATION]
     if unknown:
         raise ConfigError(f"unknown variant(s) {unknown}; choose from {', '.join(ABLATION)}")
-    targets = [f"eval/{i}" for i in range(eval_houses)] + list(houses)
+    wrong = [f for f in families if f not in HELD_OUT_FAMILIES]
+    if wrong:
+        raise ConfigError(
+            f"families {wrong}: targets come from held-out families only "
+            f"({', '.join(HELD_OUT_FAMILIES)})"
+        )
+    span = range(first_house, first_house + houses_per_family)
+    targets = [f"{family}/{i}" for family in families for i in span] + list(houses)
     with tempfile.TemporaryDirectory() as tmp:
         policy_dir = str(Path(out_dir) / "policies") if out_dir else tmp
 
@@ -489,7 +514,8 @@ def run_transfer_study(
     figures: dict[str, Any] = {"variants": summarize_study(rows), "failed_runs": len(bad)}
     settings = (
         f"{seeds} seed(s), {source_episodes} source episodes on {source_houses} train houses, "
-        f"{eval_houses} eval houses + {len(houses)} hand-written, {zero_shot_episodes} episodes "
+        f"{houses_per_family} houses per family ({', '.join(families)}) from seed "
+        f"{first_house} + {len(houses)} hand-written, {zero_shot_episodes} episodes "
         f"of π_ab alone and PaperPolicy, {target_episodes} of transfer learning"
     )
     lines = _study_lines(figures["variants"], settings)

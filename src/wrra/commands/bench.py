@@ -160,7 +160,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--variants", nargs="+", metavar="V", help="--ablation: variants to run (default all)"
     )
     lr.add_argument(
-        "--eval-houses", type=non_negative_int, default=10, help="--ablation: eval houses"
+        "--eval-houses",
+        type=non_negative_int,
+        default=10,
+        help="--ablation: houses per held-out family (eval, stress, large, grid)",
     )
     lr.add_argument(
         "--houses",
@@ -249,7 +252,7 @@ def _learning(args: argparse.Namespace) -> int:
         seeds=args.seeds or 1,
         source_episodes=args.source_episodes,
         source_houses=args.source_houses,
-        eval_houses=args.eval_houses,
+        houses_per_family=args.eval_houses,
         houses=tuple(HAND_WRITTEN_HOUSES if args.houses is None else args.houses),
         target_episodes=args.target_episodes or 30,
         zero_shot_episodes=args.zero_shot_episodes,
