@@ -67,6 +67,8 @@ def test_dict_round_trip_with_infinite_kappa() -> None:
         ("abstraction", "counts", "expected one of renaming, roles"),
         ("ground_init", "zero", "expected one of abstract, constant"),
         ("exploration", "softmax", "expected one of abstract, uniform"),
+        ("ground_policy", "greedy", "expected one of epsilon_greedy, prior_softmax"),
+        ("ground_temperature", 0.0, "positive"),
         ("q_init", math.inf, "finite"),
         ("q_abstract_init", math.nan, "NaN"),
         ("use_abstract", 1, "True or False"),

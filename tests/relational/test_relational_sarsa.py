@@ -122,6 +122,37 @@ def test_exploration_is_drawn_from_the_abstract_policy() -> None:
     )
 
 
+def test_the_prior_softmax_ground_policy_tilts_pi_ab_by_the_ground_values() -> None:
+    q = {SIGMA_DOORS: {A("goToDoor(Y)"): 1.0, FIND: 0.0}}
+    config = SarsaConfig(kappa=0.0, epsilon=0.2, ground_policy="prior_softmax")
+    agent = TwoLevelSarsa(config, q_abstract=q)
+    p_door = math.exp(2.0) / (math.exp(2.0) + 1.0)  # π_ab's mass on goToDoor, τ 0.5
+    pi = [1 - p_door, p_door / 2, p_door / 2]  # π_ab grounded over DOOR_VALID
+    # Q_g starts at Q_ab (1, 1, 0): P ∝ π_ab · exp((Q_g − 1) / 0.5).
+    tilted = [pi[0] * math.exp(-2.0), pi[1], pi[2]]
+    expected = [0.8 * t / sum(tilted) + 0.2 * p for t, p in zip(tilted, pi, strict=True)]
+    assert agent.probabilities(DOORS, DOOR_VALID) == pytest.approx(
+        dict(zip(DOOR_VALID, expected, strict=True))
+    )
+    # A ground value learned apart moves the choice as far as the values differ.
+    agent.q_ground[(DOORS, DOOR_VALID[2])] = 3.0
+    tilted = [pi[0] * math.exp(-6.0), pi[1] * math.exp(-4.0), pi[2]]
+    expected = [0.8 * t / sum(tilted) + 0.2 * p for t, p in zip(tilted, pi, strict=True)]
+    assert agent.probabilities(DOORS, DOOR_VALID) == pytest.approx(
+        dict(zip(DOOR_VALID, expected, strict=True))
+    )
+    # Greedy: all on the most likely ground behavior.
+    greedy = agent.probabilities(DOORS, DOOR_VALID, greedy=True)
+    assert greedy == {DOOR_VALID[0]: 0.0, DOOR_VALID[1]: 0.0, DOOR_VALID[2]: 1.0}
+    # Ground SARSA alone has no π_ab to tilt: ε-greedy as before.
+    config = SarsaConfig(use_abstract=False, epsilon=0.3, ground_policy="prior_softmax")
+    alone = TwoLevelSarsa(config)
+    alone.q_ground[(DOORS, DOOR_VALID[1])] = 1.0
+    assert alone.probabilities(DOORS, DOOR_VALID) == pytest.approx(
+        {DOOR_VALID[0]: 0.1, DOOR_VALID[1]: 0.8, DOOR_VALID[2]: 0.1}
+    )
+
+
 def test_ground_sarsa_alone_has_no_abstract_table() -> None:
     agent = TwoLevelSarsa(SarsaConfig(alpha=0.5, gamma=0.9, use_abstract=False))
     records = agent.learn(chain_env(), 2, progress=False)
@@ -403,6 +434,7 @@ def test_construction_errors() -> None:
         SarsaConfig(kappa=1.0, epsilon=0.3, seed=3, abstraction="roles"),
         SarsaConfig(kappa=2.0, epsilon=0.5, exploration="uniform", grounding="ground_values"),
         SarsaConfig(kappa=1.0, policy_form="epsilon_soft", abstract_epsilon=0.3, seed=5),
+        SarsaConfig(kappa=1.0, epsilon=0.3, ground_policy="prior_softmax", seed=6),
     ],
 )
 def test_probabilities_are_the_frequencies_of_act(config: SarsaConfig) -> None:

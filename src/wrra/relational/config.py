@@ -15,6 +15,7 @@ __all__ = [
     "EXPLORATION_RULES",
     "GROUNDING_RULES",
     "GROUND_INIT_RULES",
+    "GROUND_POLICIES",
     "POLICY_FORMS",
     "SarsaConfig",
 ]
@@ -23,6 +24,7 @@ POLICY_FORMS = ("softmax", "epsilon_soft")
 GROUNDING_RULES = ("uniform", "ground_values")
 GROUND_INIT_RULES = ("abstract", "constant")
 EXPLORATION_RULES = ("abstract", "uniform")
+GROUND_POLICIES = ("epsilon_greedy", "prior_softmax")
 
 
 @dataclass(frozen=True)
@@ -127,6 +129,27 @@ class SarsaConfig:
     0.91 against 0.86 in episodes 26–30 on 4 ``eval`` houses, worst 5-episode
     success 0.80 against 0.67 on the ranch. Without an abstract level, uniform."""
 
+    ground_policy: str = "epsilon_greedy"
+    """The ground level's exploiting choice in s: ``"epsilon_greedy"``, argmax Q_g
+    (ties uniform); or ``"prior_softmax"``, π_ab grounded and reweighted by the
+    ground values, P(a) ∝ π_ab(a | s)·exp(Q_g(s, a) / ground_temperature), the
+    policy that maximizes E[Q_g] − τ·KL(P ‖ π_ab). Either way mixed with ε of
+    exploration (``exploration``). The second keeps the transferred policy where
+    the ground values do not tell the behaviors apart and departs from it as far
+    as they do; it stays stochastic, so a ground situation seen in several places
+    of a house (situations do not name places) cannot lock the robot into a loop.
+    Default ``"epsilon_greedy"``: in the transfer study (``wrra bench learning
+    --ablation``, variant ``prior-softmax-ground``; 1 seed, houses 100–102 of each
+    held-out family) the tilt kept transfer on the hand-written 3 × 3 grid from
+    falling late (SPL of episodes 26–30: 1.00 against 0.65) but held the learner
+    near π_ab where π_ab was poor: 0.51 against 0.80 on ``large``, 0.63 against
+    0.76 on ``stress``, about equal on ``eval`` (0.86 / 0.82) and ``grid`` (0.61 /
+    0.62). Without an abstract level, ``"epsilon_greedy"``."""
+
+    ground_temperature: float = 0.5
+    """τ of ``ground_policy = "prior_softmax"``, > 0: how far a difference of
+    ground values moves the choice away from π_ab."""
+
     q_init: float = 0.0
     """Initial Q_g value of pairs that get no value from ``ground_init``. With −1
     per behavior, 0 is optimistic and drives ground exploration; kept at 0 so
@@ -186,11 +209,13 @@ class SarsaConfig:
             ("abstraction", tuple(ABSTRACTIONS)),
             ("ground_init", GROUND_INIT_RULES),
             ("exploration", EXPLORATION_RULES),
+            ("ground_policy", GROUND_POLICIES),
         ):
             if getattr(self, name) not in allowed:
                 raise fail(name, f"expected one of {', '.join(allowed)}")
-        if not (0.0 < self.temperature < math.inf):
-            raise fail("temperature", "must be positive and finite")
+        for name in ("temperature", "ground_temperature"):
+            if not (0.0 < getattr(self, name) < math.inf):
+                raise fail(name, "must be positive and finite")
         for name in ("kappa", "transfer_kappa"):
             if getattr(self, name) < 0.0:
                 raise fail(name, "must be >= 0 (math.inf allowed)")

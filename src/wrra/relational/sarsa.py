@@ -19,8 +19,9 @@ The module reads top to bottom as the algorithm runs:
      of Q_ab over the abstract behaviors valid in s, blended with a starting
      policy π_0 as β·π_0 + (1 − β)·π_Q with β = transfer_kappa / (transfer_kappa
      + m(σ)), m(σ) the abstract updates at σ; α grounded uniformly or by Q_g;
-   - the ground level otherwise: ε-greedy on Q_g, its ε-part drawn from π_ab
-     grounded (or uniformly, ``exploration``).
+   - the ground level otherwise: ε-greedy on Q_g, or π_ab grounded and tilted by
+     exp(Q_g / τ) (``ground_policy``), its ε-part drawn from π_ab grounded (or
+     uniformly, ``exploration``).
    ``act`` samples from it (level first, then behavior), ``probabilities`` returns
    the mixture, and greedy acting is the same function with ε = 0, π_ab's most
    likely α and the level of larger weight (ties at random).
@@ -303,32 +304,55 @@ class TwoLevelSarsa:
         n = len(behaviors)
         qg = [self._q_g(s, a) for a in behaviors]
         if not cfg.use_abstract:
-            uniform = [1.0 / n] * n
-            weight, p_ab = 0.0, uniform
+            weight, p_ab = 0.0, [1.0 / n] * n
         else:
             sigma = self.phi.abstract(s)
             alpha_of = [self.phi.abstract_behavior(a, s) for a in behaviors]
             alphas = sorted(set(alpha_of), key=str)
             self._met.setdefault(sigma, set()).update(alphas)
             pi = self._pi_ab(sigma, alphas, self._prior_row(s, behaviors))
-            if greedy:
-                pi = _argmax_share(pi)
-            p_ab = [0.0] * n
-            for alpha, p in zip(alphas, pi, strict=True):
-                members = [i for i in range(n) if alpha_of[i] == alpha]
-                if cfg.grounding == "uniform":
-                    shares = [1.0 / len(members)] * len(members)
-                else:
-                    shares = _argmax_share([qg[i] for i in members])
-                for i, share in zip(members, shares, strict=True):
-                    p_ab[i] += p * share
+            p_ab = self._grounded(pi, alphas, alpha_of, qg)
             weight = _ratio(cfg.kappa, self.n_ground.get(s, 0))
-            if greedy:
+        # The ground level's choice: argmax Q_g, or π_ab grounded and reweighted by
+        # exp(Q_g / τ) (``ground_policy``); its ε-part explores.
+        if cfg.use_abstract and cfg.ground_policy == "prior_softmax":
+            top = max(qg)
+            tau = cfg.ground_temperature
+            tilted = [p * math.exp((q - top) / tau) for p, q in zip(p_ab, qg, strict=True)]
+            total = sum(tilted)
+            exploit = [x / total for x in tilted] if total > 0.0 else _argmax_share(qg)
+        else:
+            exploit = _argmax_share(qg)
+        if greedy:
+            exploit = _argmax_share(exploit)
+            if cfg.use_abstract:
+                p_ab = self._grounded(_argmax_share(pi), alphas, alpha_of, qg)
                 weight = 1.0 if weight >= 0.5 else 0.0
         eps = 0.0 if greedy else self.epsilon
         explore = p_ab if cfg.use_abstract and cfg.exploration == "abstract" else [1.0 / n] * n
-        p_g = [eps * e + (1.0 - eps) * g for e, g in zip(explore, _argmax_share(qg), strict=True)]
+        p_g = [eps * e + (1.0 - eps) * g for e, g in zip(explore, exploit, strict=True)]
         return Decision(behaviors, weight, tuple(p_ab), tuple(p_g))
+
+    def _grounded(
+        self,
+        pi: Sequence[float],
+        alphas: Sequence[Atom],
+        alpha_of: Sequence[Atom],
+        qg: Sequence[float],
+    ) -> list[float]:
+        """π_ab(σ, ·) over ``alphas`` as probabilities of the ground behaviors whose
+        abstract behaviors are ``alpha_of``: each α's mass shared among its groundings
+        (``grounding``)."""
+        p_ab = [0.0] * len(alpha_of)
+        for alpha, p in zip(alphas, pi, strict=True):
+            members = [i for i, a in enumerate(alpha_of) if a == alpha]
+            if self.config.grounding == "uniform":
+                shares = [1.0 / len(members)] * len(members)
+            else:
+                shares = _argmax_share([qg[i] for i in members])
+            for i, share in zip(members, shares, strict=True):
+                p_ab[i] += p * share
+        return p_ab
 
     def _draw(self, probs: Sequence[float]) -> int:
         u = self.rng.random()
