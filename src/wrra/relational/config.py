@@ -104,8 +104,14 @@ class SarsaConfig:
     π_ab alone had success / SPL 0.97 / 0.63 with roles against 0.99 / 0.66, and
     transfer learning SPL 0.65 against 0.70 in its first 5 episodes (0.82 both in
     episodes 26–30); on the hand-written ranch π_ab alone had SPL 0.50 against
-    0.71. An unseen many-door σ under the renaming φ falls back to a uniform
-    choice, which explores; the role φ sends the robot to the doors in view."""
+    0.71. On every held-out family (``wrra bench learning --ablation --variants
+    default roles-phi --seeds 1 --eval-houses 4``: houses 0–3 of each) it is
+    still mixed, π_ab alone success / SPL with roles against renaming: ``eval``
+    0.88 / 0.57 against 1.00 / 0.75, ``grid`` 0.75 / 0.50 against 0.88 / 0.51,
+    ``large`` 0.78 / 0.27 against 0.53 / 0.18, ``stress`` 0.90 / 0.38 against
+    0.95 / 0.36. An unseen many-door σ under the renaming φ falls back to a
+    uniform choice, which explores; the role φ sends the robot to the doors in
+    view, which pays in the many-door hallways of ``large``."""
 
     ground_init: str = "abstract"
     """Initial value of a ground pair (s, a), fixed for every valid a when the
