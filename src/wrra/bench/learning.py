@@ -276,8 +276,10 @@ def run_learning_benchmark(
 # ---------------------------------------------------------------- the transfer study
 
 #: Each ingredient of the default learner switched back to the rule it replaced,
-#: and the role φ (not a default: see ``SarsaConfig.abstraction``) switched on;
-#: ``before`` has the three value and exploration rules switched back.
+#: and two measured alternatives that are not defaults switched on: the role φ
+#: (``SarsaConfig.abstraction``) and the ground level tilting π_ab by its values
+#: (``SarsaConfig.ground_policy``); ``before`` has the three value and exploration
+#: rules switched back.
 ABLATION: dict[str, tuple[tuple[str, Any], ...]] = {
     "default": (),
     "roles-phi": (("abstraction", "roles"),),
