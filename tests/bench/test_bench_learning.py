@@ -102,6 +102,26 @@ def test_unknown_variant_is_refused():
         run_transfer_study(variants=("nope",), progress=False)
 
 
+def test_the_targets_are_the_chosen_houses_of_the_chosen_families(tmp_path):
+    run_transfer_study(
+        variants=("default",),
+        source_episodes=1,
+        source_houses=1,
+        houses_per_family=2,
+        houses=(),
+        families=("grid",),
+        first_house=3,
+        target_episodes=1,
+        zero_shot_episodes=1,
+        backend="serial",
+        progress=False,
+        out_dir=tmp_path,
+    )
+    rows = json.loads((tmp_path / "results.json").read_text(encoding="utf-8"))["rows"]
+    targets = {r["house"] for r in rows if r["phase"] == "target"}
+    assert targets == {"grid/3", "grid/4"}
+
+
 def test_the_source_family_is_never_a_target():
     with pytest.raises(ConfigError, match=r"families \['train'\]: targets come from held-out"):
         run_transfer_study(families=("eval", "train"), progress=False)
