@@ -38,6 +38,7 @@ def test_command_line_defaults_are_the_protocols():
     protocol = bench_command.protocol_from_args(args, transfer_command._base())
     assert protocol == TransferProtocol(methods=transfer_command.METHODS)
     assert protocol.seeds == TransferProtocol().seeds
+    assert protocol.world_preset == TransferProtocol().world_preset == "realistic"
 
 
 def test_options_reach_their_protocol_fields():
@@ -48,12 +49,23 @@ def test_options_reach_their_protocol_fields():
         "--sb3-source-multiplier", "10",
         "--methods", "oracle", "dqn-transfer",
         "--target-layout", "paper", "loop",
+        "--world-preset", "hard",
     )  # fmt: skip
     protocol = bench_command.protocol_from_args(args, TransferProtocol())
+    assert protocol.world_preset == "hard"
     assert protocol.seeds == 4 and protocol.sb3_source_multiplier == 10.0
     assert protocol.methods == ("oracle", "dqn-transfer")
     assert protocol.target_layouts == ("paper", "loop")
     assert protocol.target_families == ("eval",)
+
+
+def test_both_commands_take_the_world_preset_and_refuse_unknown_ones(capsys):
+    for command in (("bench", "transfer"), ("transfer",)):
+        args = _parse(*command, "--out", "x", "--world-preset", "ideal")
+        assert bench_command.protocol_from_args(args, TransferProtocol()).world_preset == "ideal"
+        with pytest.raises(SystemExit):
+            _parse(*command, "--out", "x", "--world-preset", "noisy")
+        assert "invalid choice: 'noisy'" in capsys.readouterr().err
 
 
 def test_bad_settings_and_unreadable_layouts_are_command_errors(tmp_path: Path):

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from wrra.bench import protocol as protocol_module
 from wrra.bench.files import read_results_json, read_rows
 from wrra.bench.protocol import (
     BASELINE_OF,
@@ -21,6 +22,8 @@ from wrra.bench.protocol import (
 )
 from wrra.bench.runner import run_tasks
 from wrra.bench.transfer import _skip, run_transfer_benchmark
+from wrra.envs.config import WorldConfig
+from wrra.envs.house_env import HouseEnv
 from wrra.errors import ConfigError
 
 TINY = dict(
@@ -163,6 +166,36 @@ def test_protocol_rejects_unknown_methods_bad_counts_and_seen_targets():
         TransferProtocol(target_families=("kitchen",))
     with pytest.raises(ConfigError, match="sb3_source_multiplier"):
         TransferProtocol(sb3_source_multiplier=0)
+    with pytest.raises(ConfigError, match="world_preset: unknown preset 'noisy'"):
+        TransferProtocol(world_preset="noisy")
+
+
+def test_the_full_benchmark_runs_under_realistic_noise():
+    assert TransferProtocol().world_preset == "realistic"
+    assert TransferProtocol.quick().world_preset == "realistic"
+
+
+def test_the_world_preset_reaches_every_env_of_a_run(tmp_path: Path, monkeypatch):
+    seen: list[tuple[str, WorldConfig]] = []
+
+    class RecordingEnv(HouseEnv):
+        def reset(self, *, seed=None, options=None):
+            result = super().reset(seed=seed, options=options)
+            seen.append((self.layout.name, self.world_config))
+            return result
+
+    monkeypatch.setattr(protocol_module, "HouseEnv", RecordingEnv)
+    protocol = TransferProtocol(
+        **{**TINY, "methods": ("random", "two-level-transfer")}, world_preset="hard"
+    )
+    report = run_transfer_benchmark(protocol, tmp_path, backend="serial", progress=False)
+    assert not report.failed
+    houses = {name for name, _ in seen}
+    # source houses (train family) and the target house (eval family) alike
+    assert any(h.startswith("train-") for h in houses) and "eval-0" in houses
+    assert {config for _, config in seen} == {WorldConfig.preset("hard")}
+    settings, _ = read_results_json(tmp_path / "results.json")
+    assert settings["world_preset"] == "hard"
 
 
 def test_target_runs_of_a_failed_source_are_reported_not_run(tmp_path: Path):

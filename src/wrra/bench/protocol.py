@@ -12,6 +12,10 @@ source houses for the same number of behavior steps (times
 ``sb3_source_multiplier``), and each transfer method is fine-tuned on every target
 with its own learner. Source costs are reported and amortized over the targets.
 
+Every source and target house runs under one sensor-noise preset (``world_preset``,
+``"realistic"`` by default and in :meth:`TransferProtocol.quick`, so the quick
+benchmark previews the full one under the same noise).
+
 Runs are independent tasks (:class:`RunTask`) in three rounds, since later tasks need
 earlier outputs (:func:`make_rounds`): the two-level source runs and every run that
 needs no source; then the SB3 source runs (their budget is the two-level source's)
@@ -29,6 +33,7 @@ from typing import Any
 from wrra.baselines.agents import OracleAgent, PolicyAgent, oracle_path_length, run_episodes
 from wrra.baselines.sb3_agents import fine_tune_sb3, train_sb3
 from wrra.bench.schema import EpisodeRow, rows_from_records
+from wrra.envs.config import NOISE_PRESETS
 from wrra.envs.generator import FAMILIES, generate_layout
 from wrra.envs.house_env import HouseEnv
 from wrra.envs.presets import load_layout
@@ -128,6 +133,10 @@ class TransferProtocol:
     """Seeds 0 .. seeds-1; every interval is over seeds."""
     max_behaviors: int = 60
     """Behaviors before an episode is truncated."""
+    world_preset: str = "realistic"
+    """Sensor-noise preset of every source and target house
+    (:meth:`~wrra.envs.config.WorldConfig.preset`: ``ideal``, ``realistic``, ``hard``).
+    SPL's ℓ is the oracle's driven path under ``ideal`` noise in any preset."""
     threshold: float = 0.9
     """Success rate (moving average) that counts as learned."""
     window: int = 5
@@ -159,6 +168,11 @@ class TransferProtocol:
             raise ConfigError(
                 f"TransferProtocol.target_families: {self.source_family!r} is the source "
                 "family; targets must be unseen houses"
+            )
+        if self.world_preset not in NOISE_PRESETS:
+            raise ConfigError(
+                f"TransferProtocol.world_preset: unknown preset {self.world_preset!r}; "
+                f"expected one of {', '.join(NOISE_PRESETS)}"
             )
         if not 0.0 < self.threshold <= 1.0:
             raise ConfigError(f"TransferProtocol.threshold: expected (0, 1], got {self.threshold}")
@@ -308,11 +322,18 @@ def _target_env(task: RunTask) -> tuple[HouseEnv, Any]:
         layout = generate_layout(target[1], family=target[0])
     else:
         layout = load_layout(target)
-    return HouseEnv(layout=layout, max_behaviors=task.protocol.max_behaviors), layout
+    p = task.protocol
+    env = HouseEnv(layout=layout, max_behaviors=p.max_behaviors, world_config=p.world_preset)
+    return env, layout
 
 
 def _source_env(p: TransferProtocol) -> HouseEnv:
-    return HouseEnv(family=p.source_family, houses=p.source_houses, max_behaviors=p.max_behaviors)
+    return HouseEnv(
+        family=p.source_family,
+        houses=p.source_houses,
+        max_behaviors=p.max_behaviors,
+        world_config=p.world_preset,
+    )
 
 
 def _source_rows(task: RunTask) -> list[EpisodeRow]:

@@ -25,6 +25,7 @@ from wrra.bench.transfer import run_transfer_benchmark
 from wrra.commands._checks import check_output_dir, non_negative_int, positive_int
 from wrra.commands.bench_perception import add_perception_parser, run_perception_command
 from wrra.envs.bench import run_world_benchmark
+from wrra.envs.config import NOISE_PRESETS
 from wrra.envs.presets import load_layout
 from wrra.errors import CommandError, ConfigError, LayoutError, WrraError
 from wrra.kb.bench import format_table, run_kb_benchmark
@@ -70,6 +71,11 @@ _PROTOCOL_OPTIONS: dict[str, tuple[str, dict[str, Any], str]] = {
     ),
     "seeds": ("--seeds", {"type": positive_int}, "number of seeds"),
     "max_behaviors": ("--max-behaviors", {"type": positive_int}, "behaviors per episode"),
+    "world_preset": (
+        "--world-preset",
+        {"choices": tuple(NOISE_PRESETS), "metavar": "PRESET"},
+        "sensor-noise preset of every house: " + ", ".join(NOISE_PRESETS),
+    ),
     "threshold": ("--threshold", {"type": float}, "success rate that counts as learned"),
     "window": ("--window", {"type": positive_int}, "moving-average window in episodes"),
     "methods": ("--methods", {"nargs": "+", "metavar": "M"}, "methods to run"),
