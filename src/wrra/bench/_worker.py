@@ -33,7 +33,7 @@ def main(argv: list[str]) -> None:
             fn, task = pickle.loads(payload)
         except Exception as exc:
             error = f"{type(exc).__name__}: the task cannot be loaded in a worker: {exc}"
-            outcomes.send((index, (), error, traceback.format_exc(), 0.0))
+            outcomes.send((index, (), error, traceback.format_exc(), 0.0, 0.0))
             continue
         outcomes.send(_execute(fn, index, task))
 

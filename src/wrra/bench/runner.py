@@ -69,6 +69,8 @@ class TaskResult:
         traceback: the formatted traceback of a failure, else None.
         wall_time: seconds the task ran, measured where it ran.
         attempts: how many times it was started (> 1 after a lost worker).
+        cpu_time: CPU seconds of the process that ran it, over the same span: on a
+            machine that others share it is the task's own cost, its wall time is not.
     """
 
     task: Any
@@ -77,6 +79,7 @@ class TaskResult:
     traceback: str | None = None
     wall_time: float = 0.0
     attempts: int = 1
+    cpu_time: float = 0.0
 
     @property
     def ok(self) -> bool:
@@ -99,13 +102,15 @@ def failures(results: Iterable[TaskResult]) -> list[TaskResult]:
     return [result for result in results if not result.ok]
 
 
-# (index, rows, error, traceback, seconds); a plain tuple pickles cheaply back.
-_Outcome = tuple[int, tuple[EpisodeRow, ...], str | None, str | None, float]
+# (index, rows, error, traceback, wall seconds, CPU seconds); a plain tuple pickles
+# cheaply back.
+_Outcome = tuple[int, tuple[EpisodeRow, ...], str | None, str | None, float, float]
 
 
 def _execute(fn: TaskFn, index: int, task: Any) -> _Outcome:
     """Run one task in a worker, turning any exception into an error text."""
     start = time.perf_counter()
+    cpu = time.process_time()
     try:
         rows = tuple(fn(task))
         for i, row in enumerate(rows):
@@ -116,8 +121,9 @@ def _execute(fn: TaskFn, index: int, task: Any) -> _Outcome:
                 )
     except (Exception, SystemExit) as exc:
         error = f"{type(exc).__name__}: {exc}"
-        return index, (), error, traceback.format_exc(), time.perf_counter() - start
-    return index, rows, None, None, time.perf_counter() - start
+        tb = traceback.format_exc()
+        return index, (), error, tb, time.perf_counter() - start, time.process_time() - cpu
+    return index, rows, None, None, time.perf_counter() - start, time.process_time() - cpu
 
 
 def run_tasks(
@@ -177,8 +183,8 @@ def run_tasks(
     with _progress_bar(len(tasks), description, progress) as bar:
 
         def record(outcome: _Outcome, attempts: int = 1) -> None:
-            index, rows, error, tb, seconds = outcome
-            result = TaskResult(tasks[index], rows, error, tb, seconds, attempts)
+            index, rows, error, tb, seconds, cpu_seconds = outcome
+            result = TaskResult(tasks[index], rows, error, tb, seconds, attempts, cpu_seconds)
             results[index] = result
             bar.update(1)
             failed = sum(1 for r in results if r is not None and not r.ok)
@@ -318,7 +324,7 @@ def _run_processes(
                         f"WorkerLost: the worker running it died (exit code "
                         f"{worker.process.returncode}) {attempts[index]} time(s)"
                     )
-                    record((index, (), error, None, 0.0), attempts[index])
+                    record((index, (), error, None, 0.0, 0.0), attempts[index])
     finally:
         for worker in workers:
             worker.stop(kill=worker.index is not None)
@@ -372,7 +378,7 @@ def _run_ray(
                     # Ray's message embeds the remote traceback; its last line is the cause.
                     lines = [line for line in str(exc).splitlines() if line.strip()]
                     error = f"{type(exc).__name__}: {lines[-1].strip() if lines else ''}"
-                    record((index_of[ref], (), error, traceback.format_exc(), 0.0))
+                    record((index_of[ref], (), error, traceback.format_exc(), 0.0, 0.0))
     finally:
         if started:
             ray.shutdown()

@@ -7,7 +7,9 @@ Writes into ``out_dir``:
 - ``results.csv`` and ``results.json``: all rows (one per method, seed, house and
   episode);
 - ``summary.md``: the per-method table with 95% intervals over seeds, the goals'
-  ratios on target and on total steps, and the cost split between agents and harness;
+  ratios on target and on total steps, the cost split between agents and harness,
+  each method's cost in behavior steps and CPU seconds, and (for a smaller protocol)
+  the projected cost of the full benchmark at the measured costs;
 - ``curves.png`` (against target steps) and ``curves_total.png`` (against total
   steps, each target run carrying its share of the source cost);
 - ``failures.txt`` when runs failed (each failed task with its error; the other runs
@@ -20,10 +22,11 @@ import json
 import math
 import time
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from wrra.bench.cost import cost_by_method, cost_markdown, project_cost
 from wrra.bench.files import json_text, read_results_json, write_results
 from wrra.bench.plots import plot_curves
 from wrra.bench.protocol import (
@@ -86,6 +89,7 @@ def _save_run(out: Path, result: TaskResult) -> None:
         "run": task.key,
         "budget": task.budget,
         "wall_time": result.wall_time,
+        "cpu_time": result.cpu_time,
         "protocol": task.protocol.to_dict(),
     }
     atomic_write_text(_run_path(out, task), json_text(result.rows, settings))
@@ -114,7 +118,12 @@ def _reuse(out: Path, task: RunTask) -> TaskResult | None:
         return None
     if task.phase == "source" and not all(p.exists() for p in source_outputs(task)):
         return None
-    return TaskResult(task, tuple(rows), wall_time=float(settings.get("wall_time", 0.0)))
+    return TaskResult(
+        task,
+        tuple(rows),
+        wall_time=float(settings.get("wall_time", 0.0)),
+        cpu_time=float(settings.get("cpu_time", 0.0)),
+    )
 
 
 def _run_round(
@@ -217,6 +226,38 @@ def _offsets(rows: Sequence[EpisodeRow], houses: int) -> dict[tuple[str, int], f
     return offsets
 
 
+#: The full benchmark with ten times the SB3 source budget: the transfer methods only,
+#: since nothing else depends on the multiplier.
+K10_METHODS = ("two-level-transfer", "dqn-transfer", "ppo-transfer", "maskable-ppo-transfer")
+
+
+def _cost_lines(results: Sequence[TaskResult], protocol: TransferProtocol, jobs: int) -> list[str]:
+    """Each method's measured cost and, for a smaller protocol, the full benchmark's."""
+    costs = cost_by_method(results)
+    if not costs:
+        return []
+    lines = ["", "### Cost by method (measured)", "", cost_markdown(costs)]
+    full = TransferProtocol(world_preset=protocol.world_preset)
+    if replace(protocol, methods=full.methods, sb3_source_multiplier=1.0) == full:
+        return lines  # the full benchmark itself
+    cores = max(2, jobs)
+    for name, target in (
+        ("K = 1", full),
+        ("K = 10", replace(full, sb3_source_multiplier=10.0, methods=K10_METHODS)),
+    ):
+        p = project_cost(costs, target)
+        lines += [
+            "",
+            f"### Projected cost of the full benchmark, {name} (at these costs per step)",
+            "",
+            cost_markdown(p.rows),
+            "",
+            f"- {p.steps:,} behavior steps, {p.cpu_seconds:,.0f} CPU s: "
+            f"{p.wall_seconds(cores) / 60:.0f} min on {cores} cores kept busy",
+        ]
+    return lines
+
+
 def run_transfer_benchmark(
     protocol: TransferProtocol,
     out_dir: str | Path,
@@ -294,6 +335,7 @@ def run_transfer_benchmark(
         f"- dispatch and idle workers (worker-seconds not spent in runs): {idle:.1f} s",
         f"- wall clock: {elapsed:.1f} s with {jobs} job(s), backend {backend}",
     ]
+    lines += _cost_lines(results, protocol, jobs)
     write_summary_md(summaries, out / "summary.md", "Transfer benchmark", "\n".join(lines))
     return TransferReport(
         out, tuple(summaries), failed, agent_seconds, harness, elapsed, len(reused)
