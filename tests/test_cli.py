@@ -6,11 +6,14 @@ import csv
 import json
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
 
+from wrra.bench.files import read_results_json
 from wrra.cli import main
+from wrra.envs.generator import generate_layout
 
 
 def wrra(*args: str) -> subprocess.CompletedProcess:
@@ -61,15 +64,19 @@ def test_train_with_an_unknown_layout_is_a_one_line_error(tmp_path: Path):
     assert "castle" in proc.stderr and "Traceback" not in proc.stderr
 
 
-def test_transfer_command_compares_transfer_with_scratch(tmp_path: Path):
+def test_transfer_command_compares_transfer_with_scratch_on_a_users_house(tmp_path: Path):
+    house = replace(generate_layout(4, family="eval"), name="my-flat")
+    path = house.save(tmp_path / "my-flat.json")
     out = tmp_path / "transfer"
     code = main(
         [
             "transfer",
             "--source-houses", "2",
             "--source-episodes", "3",
-            "--target-houses", "1",
+            "--target-layout", str(path),
             "--target-episodes", "2",
+            "--max-behaviors", "12",
+            "--world-preset", "ideal",
             "--seeds", "1",
             "--jobs", "1",
             "--backend", "serial",
@@ -81,6 +88,11 @@ def test_transfer_command_compares_transfer_with_scratch(tmp_path: Path):
     text = (out / "summary.md").read_text(encoding="utf-8")
     assert "| two-level-transfer |" in text and "| two-level-scratch |" in text
     assert (out / "curves.png").exists()
+    settings, rows = read_results_json(out / "results.json")
+    assert {r.house for r in rows if r.phase == "target"} == {"my-flat"}
+    assert {r.method for r in rows} == {"two-level-scratch", "two-level-transfer"}
+    assert settings["world_preset"] == "ideal"
+    assert settings["target_layouts"] == [str(path)]
 
 
 def test_bench_transfer_rejects_an_unknown_method(tmp_path: Path):

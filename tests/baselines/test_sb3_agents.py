@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import pytest
+import torch
 
 from wrra.baselines.sb3_agents import (
     SB3_ALGOS,
     fine_tune_sb3,
+    load_sb3,
     make_sb3,
     rollout_steps,
     train_sb3,
@@ -53,15 +55,39 @@ def test_ppo_rollouts_divide_the_budget_when_they_can(budget, n_steps):
 
 
 @pytest.mark.parametrize("algo", SB3_ALGOS)
+def test_the_budgets_last_rollout_is_learned_from(algo):
+    # A budget whose only update comes with its last step: DQN learns after step 15,
+    # PPO after its one 16-step rollout. Without that update the network would be
+    # the fresh one of the same seed.
+    env = FlatFeatures(HouseEnv(layout="paper", max_behaviors=6))
+    updates = {"learning_starts": 15} if algo == "dqn" else {"n_steps": 16, "batch_size": 16}
+    model, _ = train_sb3(algo, env, total_steps=16, seed=0, **updates)
+    assert _steps_taken(model) == 16
+    fresh = make_sb3(algo, env, seed=0, total_steps=16, **updates).policy.state_dict()
+    trained = model.policy.state_dict()
+    assert not all(torch.equal(trained[k], fresh[k]) for k in trained)
+
+
+@pytest.mark.parametrize("algo", SB3_ALGOS)
 def test_a_model_pre_trained_on_source_houses_fine_tunes_on_a_target(algo, tmp_path):
     source = FlatFeatures(HouseEnv(family="train", houses=2, max_behaviors=6))
-    model, _ = train_sb3(algo, source, total_steps=48, seed=0)
+    # A tiny budget that still updates the network: DQN learns from step 8, PPO after
+    # each 16-step rollout.
+    updates = {"learning_starts": 8} if algo == "dqn" else {"n_steps": 16, "batch_size": 16}
+    model, _ = train_sb3(algo, source, total_steps=48, seed=0, **updates)
     path = tmp_path / f"{algo}.zip"
     model.save(path)
     target = FlatFeatures(HouseEnv(layout="paper", max_behaviors=6))
     tuned, episodes = fine_tune_sb3(algo, path, target, total_steps=36, seed=0)
     assert _steps_taken(tuned) == 36  # the target budget counts from 0 again
     assert episodes and sum(e.behaviors for e in episodes) <= 36
+    # Fine-tuning starts from the pre-trained weights, not from a fresh network.
+    start = load_sb3(algo, path, target, seed=0, total_steps=36).policy.state_dict()
+    trained = model.policy.state_dict()
+    fresh_weights = make_sb3(algo, target, seed=0).policy.state_dict()
+    assert start.keys() == trained.keys()
+    assert all(torch.equal(start[k], trained[k]) for k in start)
+    assert not all(torch.equal(start[k], fresh_weights[k]) for k in start)
     # The pre-trained weights are the start: before fine-tuning they act alike.
     obs, _ = target.reset(seed=3)
     fresh = make_sb3(algo, target, seed=5)

@@ -180,6 +180,16 @@ def _record(index: int, total: float, info: dict[str, Any], truncated: bool) -> 
     )
 
 
+def _rollout_complete(local: dict[str, Any]) -> bool:
+    """Whether the step SB3 just took ends its rollout (``collect_rollouts``' locals)."""
+    if "n_rollout_steps" in local:  # PPO, MaskablePPO: counted before the increment
+        return int(local["n_steps"]) + 1 >= int(local["n_rollout_steps"])
+    freq = local.get("train_freq")  # DQN: a rollout of train_freq steps
+    if freq is not None and getattr(freq.unit, "value", None) == "step":
+        return int(local["num_collected_steps"]) >= int(freq.frequency)
+    return False
+
+
 def _episode_callback(on_episode: Callable[[EpisodeRecord], None], total_steps: int):
     from stable_baselines3.common.callbacks import BaseCallback
 
@@ -206,8 +216,14 @@ def _episode_callback(on_episode: Callable[[EpisodeRecord], None], total_steps: 
                 self.episodes += 1
                 self.returns = 0.0
                 self.last_info = {}
-            # Only a rollout longer than the budget's remainder reaches this.
-            return int(self.num_timesteps) - self.start < total_steps
+            elapsed = int(self.num_timesteps) - self.start
+            # At the budget, stop, unless this step completes a rollout: then SB3
+            # stores it, learns from the rollout and ends at the budget by itself
+            # (stopping here would drop the budget's last update). Only a rollout
+            # longer than the budget's remainder gets past the budget.
+            return elapsed < total_steps or (
+                elapsed == total_steps and _rollout_complete(self.locals)
+            )
 
         def unfinished(self) -> EpisodeRecord | None:
             """The episode the budget cut short, if any (not a success)."""
