@@ -181,6 +181,7 @@ def run_learning_benchmark(
         seeds=seeds,
         window=window,
         sarsa=sarsa,
+        world_preset="ideal",  # this benchmark's figures are noise-free
     )
     transfer = TransferProtocol(
         methods=methods,
@@ -191,6 +192,7 @@ def run_learning_benchmark(
         seeds=seeds,
         window=window,
         sarsa=sarsa,
+        world_preset="ideal",
     )
     with tempfile.TemporaryDirectory() as tmp:
         policy_dir = Path(out_dir) / "policies" if out_dir else Path(tmp)

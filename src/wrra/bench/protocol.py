@@ -207,7 +207,9 @@ class TransferProtocol:
         return any(m in BASELINE_OF for m in self.methods)
 
 
-#: The settings :meth:`TransferProtocol.quick` changes.
+#: The settings :meth:`TransferProtocol.quick` changes: budgets only. The noise
+#: preset, the families and the truncation stay the full benchmark's, so the quick
+#: benchmark is the full one in miniature.
 QUICK: Mapping[str, Any] = {
     "source_houses": 10,
     "source_episodes": 80,
