@@ -11,7 +11,9 @@ from wrra.bench.cost import cost_by_method, cost_markdown, project_cost
 from wrra.bench.protocol import RunTask, TransferProtocol, make_rounds
 from wrra.bench.runner import TaskResult
 
-SMALL = TransferProtocol(seeds=1, target_houses=1, source_episodes=10, target_episodes=4)
+SMALL = TransferProtocol(
+    seeds=1, target_houses=1, source_episodes=10, target_episodes=4, sb3_steps=60
+)
 
 
 def result(method, phase, behaviors, cpu, ok=True):
@@ -25,7 +27,8 @@ def result(method, phase, behaviors, cpu, ok=True):
 MEASURED = [
     result("random", "target", [25] * 4, 1.0),  # 25 steps per episode, 10 ms per step
     result("two-level-transfer", "source", [20] * 10, 2.0),  # 20 per episode, 10 ms
-    result("dqn", "target", [10] * 5, 1.0),  # 20 ms per step
+    # 50 steps in finished episodes, 10 more in the one the budget of 60 cut short
+    result("dqn", "target", [10] * 5, 1.2),  # 20 ms per step
     result("dqn-transfer", "source", [40] * 5, 4.0),  # 20 ms per step
     result("random", "target", [99], 50.0, ok=False),  # failed: not counted
 ]
@@ -44,6 +47,8 @@ def test_cost_by_method_sums_steps_and_cpu_per_method_and_phase_sources_first():
     assert random.cpu_seconds == pytest.approx(1.0) and random.wall_seconds == pytest.approx(2.0)
     assert random.cpu_ms_per_step == pytest.approx(10.0)
     assert random.steps_per_episode == pytest.approx(25.0)
+    dqn = costs[3]
+    assert dqn.steps == 60 and dqn.cpu_ms_per_step == pytest.approx(20.0)
 
 
 def test_projection_scales_episodes_budgets_and_source_multiples():

@@ -27,6 +27,8 @@ from wrra.markdown import markdown_table
 
 __all__ = ["MethodCost", "Projection", "cost_by_method", "cost_markdown", "project_cost"]
 
+_SB3 = frozenset(SB3_METHODS) | frozenset(SB3_TRANSFER_METHODS)
+
 
 @dataclass(frozen=True, slots=True)
 class MethodCost:
@@ -61,7 +63,11 @@ def cost_by_method(results: Iterable[TaskResult]) -> list[MethodCost]:
         s = sums.setdefault(key, [0, 0, 0, 0.0, 0.0])
         s[0] += 1
         s[1] += len(r.rows)
-        s[2] += sum(row.behaviors for row in r.rows)
+        if r.task.phase == "target" and key[0] in _SB3:
+            # Its rows are the finished episodes; the run took its whole budget.
+            s[2] += r.task.protocol.sb3_steps
+        else:
+            s[2] += sum(row.behaviors for row in r.rows)
         s[3] += r.cpu_time
         s[4] += r.wall_time
 
@@ -125,7 +131,7 @@ def project_cost(measured: Sequence[MethodCost], protocol: TransferProtocol) -> 
         c = by.get((method, "target"))
         if c is None:
             continue
-        if method in SB3_METHODS or method in SB3_TRANSFER_METHODS:
+        if method in _SB3:
             per_run = protocol.sb3_steps
             episodes = round(per_run / c.steps_per_episode) if c.steps_per_episode else 0
         else:
