@@ -86,6 +86,10 @@ def test_results_files_summary_and_plots_are_written(tiny_run: Path):
         assert f"| {method} |" in text
     for heading in ("## Goals", "## Cost", "target steps to 0.9", "total steps to 0.9"):
         assert heading in text
+    # what each method cost, and what the full benchmark would cost at that rate
+    assert "| dqn-transfer | source | 1 |" in text
+    assert "Projected cost of the full benchmark, K = 1" in text
+    assert "Projected cost of the full benchmark, K = 10" in text
     for name in ("curves.png", "curves_total.png"):
         assert (tiny_run / name).read_bytes()[:4] == b"\x89PNG"
 
