@@ -39,6 +39,9 @@ def test_command_line_defaults_are_the_protocols():
     assert protocol == TransferProtocol(methods=transfer_command.METHODS)
     assert protocol.seeds == TransferProtocol().seeds
     assert protocol.world_preset == TransferProtocol().world_preset == "realistic"
+    quick = _parse("bench", "transfer", "--quick", "--world-preset", "realistic", "--out", "x")
+    protocol = bench_command.protocol_from_args(quick, TransferProtocol.quick())
+    assert protocol == TransferProtocol.quick(world_preset="realistic")
 
 
 def test_options_reach_their_protocol_fields():

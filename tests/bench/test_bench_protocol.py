@@ -174,9 +174,10 @@ def test_protocol_rejects_unknown_methods_bad_counts_and_seen_targets():
         TransferProtocol(world_preset="noisy")
 
 
-def test_the_full_benchmark_runs_under_realistic_noise():
+def test_the_full_benchmark_runs_under_realistic_noise_the_quick_one_noise_free():
     assert TransferProtocol().world_preset == "realistic"
-    assert TransferProtocol.quick().world_preset == "realistic"
+    assert TransferProtocol.quick().world_preset == "ideal"
+    assert TransferProtocol.quick(world_preset="realistic").world_preset == "realistic"
 
 
 def test_the_world_preset_reaches_every_env_of_a_run(tmp_path: Path, monkeypatch):

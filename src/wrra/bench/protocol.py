@@ -12,9 +12,9 @@ source houses for the same number of behavior steps (times
 ``sb3_source_multiplier``), and each transfer method is fine-tuned on every target
 with its own learner. Source costs are reported and amortized over the targets.
 
-Every source and target house runs under one sensor-noise preset (``world_preset``,
-``"realistic"`` by default and in :meth:`TransferProtocol.quick`, so the quick
-benchmark previews the full one under the same noise).
+Every source and target house runs under one sensor-noise preset (``world_preset``):
+``"realistic"`` in the full benchmark, ``"ideal"`` in :meth:`TransferProtocol.quick`
+(see :data:`QUICK`).
 
 Runs are independent tasks (:class:`RunTask`) in three rounds, since later tasks need
 earlier outputs (:func:`make_rounds`): the two-level source runs and every run that
@@ -207,9 +207,11 @@ class TransferProtocol:
         return any(m in BASELINE_OF for m in self.methods)
 
 
-#: The settings :meth:`TransferProtocol.quick` changes: budgets only. The noise
-#: preset, the families and the truncation stay the full benchmark's, so the quick
-#: benchmark is the full one in miniature.
+#: The settings :meth:`TransferProtocol.quick` changes: smaller budgets, and noise-free
+#: sensors, which keep it within five minutes on two cores (each episode under
+#: ``"realistic"`` noise costs 1.3-1.5 times as much CPU, measured with the paper
+#: policy and the random policy on two ``eval`` houses). Families and truncation stay
+#: the full benchmark's; ``--quick --world-preset realistic`` previews its noise.
 QUICK: Mapping[str, Any] = {
     "source_houses": 10,
     "source_episodes": 80,
@@ -217,6 +219,7 @@ QUICK: Mapping[str, Any] = {
     "target_episodes": 12,
     "sb3_steps": 400,
     "seeds": 3,
+    "world_preset": "ideal",
 }
 
 

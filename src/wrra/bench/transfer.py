@@ -237,9 +237,11 @@ def _cost_lines(results: Sequence[TaskResult], protocol: TransferProtocol, jobs:
     if not costs:
         return []
     lines = ["", "### Cost by method (measured)", "", cost_markdown(costs)]
-    full = TransferProtocol(world_preset=protocol.world_preset)
+    full = TransferProtocol()
     if replace(protocol, methods=full.methods, sb3_source_multiplier=1.0) == full:
         return lines  # the full benchmark itself
+    # Per-step costs depend on the noise (realistic episodes cost more than ideal ones).
+    basis = f'costs per step measured here, under "{protocol.world_preset}" noise'
     cores = max(2, jobs)
     for name, target in (
         ("K = 1", full),
@@ -248,7 +250,7 @@ def _cost_lines(results: Sequence[TaskResult], protocol: TransferProtocol, jobs:
         p = project_cost(costs, target)
         lines += [
             "",
-            f"### Projected cost of the full benchmark, {name} (at these costs per step)",
+            f"### Projected cost of the full benchmark, {name} (at the {basis})",
             "",
             cost_markdown(p.rows),
             "",
