@@ -66,3 +66,38 @@ def test_the_front_of_a_door_in_a_deep_room_is_door_front_m_away():
         "Hallway",
     )
     assert World(beside).at_door() is None
+
+
+def narrow_bedroom() -> HouseLayout:
+    """A corridor [0,6.7]x[9,10] that runs on past the bedroom [2.9,4.4]x[0,9] below it
+    (door d1 at its top), where a bed and a desk leave a passage just wider than
+    ``MIN_DOOR_WIDTH`` across the room (the house of ``stress-12`` before its fix)."""
+    return HouseLayout(
+        "narrow-bedroom",
+        (
+            Room("hall", "Hallway", Rect(0.0, 9.0, 6.7, 10.0)),
+            Room("bed", "BedRoom", Rect(2.9, 0.0, 4.4, 9.0)),
+        ),
+        (Door("d1", ("hall", "bed"), (3.65, 9.0), MIN_DOOR_WIDTH),),
+        (
+            HouseObject("desk1", "Desk", "bed", (4.02, 6.948, math.pi / 2), (1.2, 0.6)),
+            HouseObject("bed1", "Bed", "bed", (3.04, 6.767, math.pi / 2), (2.0, 0.12)),
+        ),
+        Start("hall", (3.65, 9.5, -math.pi / 2)),
+        "BedRoom",
+    ).validate()
+
+
+def test_exploring_past_a_tight_spot_never_leaves_the_place():
+    world = World(narrow_bedroom())
+    robot = Controller(world)
+    assert robot.go_to_door("d1").succeeded
+    assert robot.pass_door("d1").succeeded
+    crossed = len(world.trajectory)
+    result = robot.explore()
+    assert result.succeeded, result.message
+    # Unseen space counts as free: without the door's gap closed on the costmap, the
+    # plan past the bed went out through d1 and round the bedroom's unseen wall.
+    inside = [world.layout.room_at(x, y) for x, y in world.trajectory[crossed:]]
+    assert {r.id for r in inside if r is not None} == {"bed"}
+    assert {o.object_id for o in result.objects_seen} == {"desk1", "bed1"}

@@ -26,7 +26,10 @@ local costmap and recover as ROS move_base does when
 progress stops: back off, rotate in place (the laser marks what it sees), mark the
 spot that blocked, replan and retry, at most ``recovery_attempts`` times; only then
 does the behavior fail as ``blocked``. The marked spot stays in the place's map, so
-a later attempt from the same pose plans another way. When the costmap holds no
+a later attempt from the same pose plans another way. No plan leaves the place: the
+gaps of its known doors (the one the robot came in by, and each door whose wall the
+laser has seen) are closed on its costmap, as a wall across them; only
+goToNextPlace passes a door. When the costmap holds no
 path, the behavior first clears it as move_base's clear-costmap recovery does
 (``clear_costmap``: forget the laser hits, which odometry drift smears across door
 gaps; turn once around so the laser maps the place from here; replan), once per
@@ -42,6 +45,8 @@ import contextlib
 import dataclasses
 import math
 from collections.abc import Callable
+
+import numpy as np
 
 from wrra.envs.costmap import LETHAL_MARGIN_M, LocalMap
 from wrra.envs.llc import Motion, Timeout, back_off, brake, drive, full_turn, turn_to
@@ -83,6 +88,14 @@ _JAMB_M = 0.2
 _MAX_REFINES = 6
 #: The recovery step that clears the costmap (once per behavior, before ``no_route``).
 _CLEAR_COSTMAP = "clear_costmap"
+#: A known door's gap is closed on the costmap this far (metres) past each jamb.
+_BAR_PAST_JAMB_M = 0.1
+#: Points of a door's bar lie this far apart (metres).
+_BAR_STEP_M = 0.05
+#: The gap width assumed for a door whose marker gave none (metres).
+_BAR_WIDTH_M = 1.0
+#: A door is barred again where its estimated centre moved this far (metres).
+_BAR_MOVED_M = 0.1
 
 
 class _Failed(Exception):
@@ -110,6 +123,9 @@ class Controller:
         self.pose = pose if pose is not None else OdometerPose(robot)
         self.place = self._new_place()
         self.last_motion: Motion | None = None
+        # The doors barred in this place, with the centre each bar was drawn at.
+        self._barred: dict[str, Point] = {}
+        self._door_widths: dict[str, float] = {}
         Motion(robot, self.pose, self.place, 0)  # what the sensors show now
 
     def _new_place(self) -> LocalMap:
@@ -295,6 +311,9 @@ class Controller:
                 if m.crossed is None and side() < 0.0:
                     m.cross(door_id, new_place)
                     self.place = new_place
+                    # The door just passed bounds the new place too.
+                    self._barred = {}
+                    self._bar(new_place, door_id, (cx, cy), (nx, ny))
 
             m.on_tick = watch
             turn_to(m, heading)
@@ -408,6 +427,7 @@ class Controller:
 
     def _plan(self, m: Motion, goal: Point) -> tuple[Point, ...] | None:
         """A route to ``goal`` on the place's costmap, or ``None``."""
+        self._bar_doors(m)
         route = m.place.plan((m.pose.x, m.pose.y), goal)
         if route is None:
             # A goal estimated from noisy readings may fall just inside the
@@ -417,12 +437,43 @@ class Controller:
                 route = m.place.plan((m.pose.x, m.pose.y), near)
         return route
 
+    def _bar_doors(self, m: Motion) -> None:
+        """Close the gaps of the place's known doors on its costmap, so that no plan
+        leaves the place: only goToNextPlace passes a door. Unseen space counts as
+        free, and without the bars a plan could detour out through one door and
+        back in through another (or around an unseen wall) rather than pass a tight
+        spot in this place. A door is barred once the laser has seen its wall (the
+        bar continues that wall, and so leaves goToDoor's approach unchanged), and
+        again where its estimate moved."""
+        self._door_widths.update(m.door_widths)
+        place = m.place
+        for door_id in sorted(place.doors):
+            if not place.wall_seen(door_id):
+                continue
+            frame = place.door_frame(door_id, (m.pose.x, m.pose.y))
+            if frame is None:  # pragma: no cover - the door is known here
+                continue
+            barred = self._barred.get(door_id)
+            if barred is not None and math.dist(barred, frame[0]) < _BAR_MOVED_M:
+                continue
+            self._bar(place, door_id, *frame)
+
+    def _bar(self, place: LocalMap, door_id: str, centre: Point, normal: Point) -> None:
+        """Mark a line of obstacle points across the gap of ``door_id``, along its
+        wall (perpendicular to ``normal``) through ``centre``."""
+        half = self._door_widths.get(door_id, _BAR_WIDTH_M) / 2 + _BAR_PAST_JAMB_M
+        steps = np.arange(-half, half + 1e-9, _BAR_STEP_M)
+        tx, ty = -normal[1], normal[0]
+        place.add_hits(np.stack([centre[0] + steps * tx, centre[1] + steps * ty], axis=1))
+        self._barred[door_id] = centre
+
     def _clear_and_replan(self, m: Motion, goal: Point) -> tuple[Point, ...] | None:
         """move_base's clear-costmap recovery before giving up on a route: forget
         the obstacles sensed from earlier (drifted) poses, turn once around so the
         laser maps the place again from this pose, and plan again."""
         m.recoveries.append(_CLEAR_COSTMAP)
         m.place.clear_obstacles()
+        self._barred = {}  # the bars went with the obstacles; the next plan redraws them
         m.recoveries.append("rotate")
         full_turn(m)
         m.recoveries.append("replan")

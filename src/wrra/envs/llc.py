@@ -70,6 +70,8 @@ class Motion:
         self.seen: dict[str, ObjectDetection] = {}
         self.seen_before: dict[str, ObjectDetection] = {}
         self.crossed: str | None = None
+        #: The gap width each door's marker encodes, by door id (as seen so far).
+        self.door_widths: dict[str, float] = {}
         #: The recovery steps taken, in order (``back_off``, ``rotate``, ``replan``).
         self.recoveries: list[str] = []
         #: The routes planned, in order (each a tuple of waypoints).
@@ -117,6 +119,8 @@ class Motion:
         here = (p.x, p.y, p.theta)
         for det in robot.doors:
             self.place.add_door(det.door_id, here, det.bearing, det.range, det.facing)
+            if det.width is not None:
+                self.door_widths[det.door_id] = det.width
         if robot.laser_scans != self._scans:
             self._scans = robot.laser_scans
             laser = robot.laser
