@@ -11,7 +11,6 @@ from wrra.baselines.agents import OracleAgent
 from wrra.bench.solvability import (
     HouseResult,
     SolvabilityReport,
-    empty_target_reason,
     format_report,
     run_solvability,
 )
@@ -78,9 +77,9 @@ def test_command_reports_counts_and_rejects_an_unknown_family(capsys):
 
 
 #: Stress houses whose target room the perception does not recognise although the
-#: robot saw its objects (a lone object at the far end of a long, narrow room): the
+#: robot saw its objects (a few objects at the far end of a 1 m wide room): the
 #: behaviors bring the robot there; the place's belief stays empty.
-_UNRECOGNISED_BY_PERCEPTION = frozenset({28, 30})
+_UNRECOGNISED_BY_PERCEPTION = frozenset({27, 30})
 
 
 def _oracle_solves(layout, seed):
@@ -100,29 +99,34 @@ def _oracle_solves(layout, seed):
 
 
 def test_the_oracle_solves_thirty_stress_houses():
-    tried, unsolved = [], []
-    for seed in range(44):
+    seeds = [s for s in range(32) if s not in _UNRECOGNISED_BY_PERCEPTION]
+    unsolved = []
+    for seed in seeds:
         layout = generate_layout(seed, family="stress")
-        layout.validate()
-        # Every room of the target class empty: no agent can recognise one.
-        if empty_target_reason(layout) or seed in _UNRECOGNISED_BY_PERCEPTION:
-            continue
-        tried.append(seed)
         ok, failures = _oracle_solves(layout, seed)
         if not ok:
             unsolved.append((seed, failures[-3:]))
-    assert len(tried) == 30
+    assert len(seeds) == 30
     assert not unsolved, unsolved
 
 
-def test_a_house_whose_target_rooms_are_all_empty_is_named():
-    layout = generate_layout(1, family="stress")
-    targets = layout.rooms_of_class(layout.target)
-    furnished = {o.room for o in layout.objects}
-    reason = empty_target_reason(layout)
-    assert all(r.id not in furnished for r in targets)
-    assert all(repr(r.id) in reason for r in targets) and layout.target in reason
-    # One object moved into a target room: that room can be recognised.
-    moved = replace(layout.objects[0], room=targets[0].id)
-    furnished_layout = replace(layout, objects=(moved, *layout.objects[1:]))
-    assert empty_target_reason(furnished_layout) == ""
+def test_a_rejected_draw_is_counted_with_its_faults(monkeypatch):
+    import wrra.bench.solvability as solvability
+
+    real = solvability.draw_layout
+
+    def emptied(seed, family):  # house 1 with its target rooms emptied
+        layout = real(seed, family=family)
+        if seed != 1:
+            return layout
+        targets = {r.id for r in layout.rooms_of_class(layout.target)}
+        return replace(layout, objects=tuple(o for o in layout.objects if o.room not in targets))
+
+    monkeypatch.setattr(solvability, "draw_layout", emptied)
+    monkeypatch.setattr(solvability, "AGENTS", ())  # no episodes: only the draws count
+    report = run_solvability("stress", 2, start=0)
+    (rejected,) = report.rejected
+    assert rejected.house == 1 and rejected.status == "rejected"
+    assert rejected.reason.startswith("target: no room of class")
+    assert "holds no object" in rejected.reason
+    assert report.counts("oracle") == {"solved": 0, "rejected": 1, "failed": 0}

@@ -5,11 +5,14 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from wrra.envs.dimensions import MIN_DOOR_WIDTH, WALL_THICKNESS
+from wrra.envs.dimensions import DOOR_CLEARANCE, MIN_DOOR_WIDTH, WALL_THICKNESS
+from wrra.envs.floor_plans import RetryDraw
+from wrra.envs.furnishing import furnish_to_the_limits
 from wrra.envs.generator import (
     FAMILIES,
     FAMILY_ROOMS,
@@ -21,6 +24,8 @@ from wrra.envs.generator import (
     generate_layout,
 )
 from wrra.envs.layout import HouseLayout
+from wrra.envs.layout_types import Door, Rect, Room
+from wrra.envs.planar import point_polygon_distance
 from wrra.errors import LayoutError
 from wrra.kb import OmicsKB
 
@@ -58,7 +63,10 @@ def check_common(layout, kb, family, seed, rooms):
     assert len(layout.doors) >= len(layout.rooms) - 1
     for room in layout.rooms:
         typical = set(kb.typical_objects(room.room_class))
-        assert {o.object_class for o in layout.objects if o.room == room.id} <= typical
+        held = [o.object_class for o in layout.objects if o.room == room.id]
+        assert set(held) <= typical
+        # Every room can be recognised: its objects point to its class.
+        assert held and kb.most_likely_room(held) == room.room_class, (layout.name, room.id)
     assert len(layout.rooms_of_class("Kitchen")) <= 1
     assert layout.room(layout.start.room).room_class != layout.target
     assert layout.rooms_of_class(layout.target)
@@ -86,6 +94,8 @@ def test_generated_layouts_of_every_family_are_valid_and_plausible(args):
 
 def test_stress_houses_are_narrow_long_with_the_narrowest_doors(kb):
     houses = family_layouts("stress", 30, kb=kb)
+    for seed, house in enumerate(houses):
+        check_common(house, kb, "stress", seed, None)
     assert {d.width for h in houses for d in h.doors} == {MIN_DOOR_WIDTH}
     sides = [min(r.rect.width, r.rect.height) for h in houses for r in h.rooms]
     longs = [max(r.rect.width, r.rect.height) for h in houses for r in h.rooms if h.rooms[0] != r]
@@ -203,3 +213,23 @@ def test_houses_vary_in_shape_and_connectivity(kb):
 def test_bad_arguments(kwargs, match, kb):
     with pytest.raises(LayoutError, match=match):
         generate_layout(kb=kb, **kwargs)
+
+
+def test_a_narrow_stress_room_gets_an_object_clear_of_its_doors(kb):
+    # 1 m x 2 m with its door in the middle of a short wall: one spot far enough.
+    room = Room("bathroom1", "BathRoom", Rect(0.0, 0.0, 1.0, 2.0))
+    door = Door("d1", ("bathroom1", "hallway1"), (0.5, 0.0), MIN_DOOR_WIDTH)
+    for seed in range(20):
+        placed = furnish_to_the_limits(np.random.default_rng(seed), room, [door], kb)
+        assert placed
+        for o in placed:
+            assert point_polygon_distance(0.5, 0.0, o.corners()) >= DOOR_CLEARANCE
+            assert o.object_class in kb.typical_objects("BathRoom")
+
+
+def test_a_stress_room_that_can_hold_nothing_is_drawn_again(kb):
+    # 1 m x 1.2 m: every point lies within DOOR_CLEARANCE of the door.
+    room = Room("bathroom1", "BathRoom", Rect(0.0, 0.0, 1.0, 1.2))
+    door = Door("d1", ("bathroom1", "hallway1"), (0.5, 0.0), MIN_DOOR_WIDTH)
+    with pytest.raises(RetryDraw):
+        furnish_to_the_limits(np.random.default_rng(0), room, [door], kb)

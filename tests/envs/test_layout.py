@@ -5,6 +5,7 @@ from __future__ import annotations
 import copy
 import json
 import math
+from dataclasses import replace
 
 import pytest
 
@@ -25,6 +26,17 @@ class StandInKB:
         if obj == "GasStove":
             return "Stove"
         raise UnknownConceptError(f"unknown object class {obj!r}")
+
+    def room_posterior(self, objects, prior="uniform"):
+        """Each object votes for its room (an even spread over the rooms otherwise)."""
+        home = {"Oven": "Kitchen", "Stove": "Kitchen", "Sofa": "LivingRoom", "Table": "DiningRoom"}
+        score = dict.fromkeys(self.rooms, 1.0)
+        for obj in objects:
+            used = self.resolve(obj)
+            for room in self.rooms:
+                score[room] *= 0.9 if home.get(used) == room else 0.1
+        total = sum(score.values())
+        return {room: v / total for room, v in score.items()}
 
 
 KB = StandInKB()
@@ -280,10 +292,45 @@ def test_validate_on_a_value_uses_the_same_paths():
     )
     with pytest.raises(LayoutError, match=r"^target: no room of class .BathRoom."):
         no_bath.validate(KB)
-    hall = HouseLayout(
-        layout.name, layout.rooms, layout.doors, layout.objects, layout.start, "Hallway"
+    dining = HouseLayout(
+        layout.name, layout.rooms, layout.doors, layout.objects, layout.start, "DiningRoom"
     )
-    assert hall.validate(KB) is hall
+    with pytest.raises(LayoutError, match=r"^target: no room of class .DiningRoom."):
+        dining.validate(KB)
+    rooms = (*layout.rooms[:2], replace(layout.rooms[2], room_class="DiningRoom"))
+    objects = (layout.objects[0], replace(layout.objects[1], object_class="Table"))
+    dining = replace(dining, rooms=rooms, objects=objects)
+    assert dining.validate(KB) is dining
+
+
+def test_a_target_room_must_be_recognisable_by_its_objects():
+    data = base()
+    data["objects"] = data["objects"][:1]  # the kitchen empty
+    with pytest.raises(LayoutError) as caught:
+        HouseLayout.from_json(data, kb=KB)
+    assert caught.value.faults == (
+        "target: no room of class 'Kitchen' can be recognised, and a room is recognised "
+        "only by the objects in it: 'c' holds no object",
+    )
+    # A sofa in the kitchen points to a living room, not a kitchen.
+    data["objects"].append(_obj(id="couch", room="c", pose=[11.0, 3.4, 0.0]) | {"class": "Sofa"})
+    with pytest.raises(LayoutError, match=r"the objects in 'c' \(Sofa\) point to 'LivingRoom'"):
+        HouseLayout.from_json(data, kb=KB)
+    # Two stoves (one through backoff) outweigh the sofa.
+    for ident, cls, x in (("s1", "Stove", 10.5), ("s2", "GasStove", 9.8)):
+        stove = _obj(id=ident, room="c", pose=[x, 0.5, 0.0], footprint=[0.5, 0.5])
+        data["objects"].append(stove | {"class": cls})
+    assert len(HouseLayout.from_json(data, kb=KB).objects_in("c")) == 3
+
+
+def test_one_recognisable_target_room_is_enough():
+    data = base()
+    data["rooms"][1]["class"] = "Kitchen"  # an empty kitchen on the way to one with an oven
+    layout = HouseLayout.from_json(data, kb=KB)
+    assert [r.id for r in layout.rooms_of_class("Kitchen")] == ["b", "c"]
+    data["objects"] = data["objects"][:1]
+    with pytest.raises(LayoutError, match=r"'b' holds no object; 'c' holds no object$"):
+        HouseLayout.from_json(data, kb=KB)
 
 
 def test_subclass_accepted_through_backoff():
@@ -328,7 +375,8 @@ def test_door_normal_on_a_horizontal_wall():
     data = base()
     data["rooms"][2]["rect"] = [4.0, 4.0, 8.0, 8.0]  # c above b now
     data["doors"][1]["position"] = [6.0, 4.0]
-    layout = HouseLayout.from_json(data | {"objects": data["objects"][:1]}, kb=KB)
+    data["objects"][1]["pose"] = [7.5, 7.5, 0.0]  # the oven goes along with its kitchen
+    layout = HouseLayout.from_json(data, kb=KB)
     assert layout.door_normal("d2", "c") == (0.0, 1.0)
     assert layout.door_normal("d2", "b") == (0.0, -1.0)
 

@@ -15,10 +15,15 @@ from wrra.errors import LayoutError
 
 class StandInKB:
     rooms = ("BathRoom", "BedRoom", "DiningRoom", "Hallway", "Kitchen", "LivingRoom")
-    objects = ("Sofa",)
+    objects = ("Oven", "Sofa")
 
     def resolve(self, obj):
         return obj
+
+    def room_posterior(self, objects, prior="uniform"):
+        kitchen = 0.9 if "Oven" in objects else 0.0
+        rest = (1.0 - kitchen) / (len(self.rooms) - 1)
+        return {r: kitchen if r == "Kitchen" else rest for r in self.rooms}
 
 
 def three_rooms(start_xy=(1.0, 1.0)):
@@ -46,7 +51,22 @@ def three_rooms(start_xy=(1.0, 1.0)):
                 {"id": "d1", "rooms": ["a", "b"], "position": [4.0, 1.0], "width": 0.9},
                 {"id": "d2", "rooms": ["c", "a"], "position": [2.0, 4.0], "width": 0.9},
             ],
-            "objects": [],
+            "objects": [  # far from the doors: a kitchen is recognised by its oven
+                {
+                    "id": "o1",
+                    "class": "Oven",
+                    "room": "b",
+                    "pose": [7.5, 3.5, 0.0],
+                    "footprint": [0.6, 0.6],
+                },
+                {
+                    "id": "o2",
+                    "class": "Oven",
+                    "room": "c",
+                    "pose": [3.5, 7.5, 0.0],
+                    "footprint": [0.6, 0.6],
+                },
+            ],
         },
         kb=StandInKB(),
     )

@@ -111,7 +111,10 @@ def tower() -> HouseLayout:
         "tower",
         (Room("a", "LivingRoom", Rect(0, 0, 4, 100)), Room("b", "Kitchen", Rect(0, 100, 4, 200))),
         (Door("d1", ("a", "b"), (2.0, 100.0), 0.9),),
-        (HouseObject("sofa1", "Sofa", "a", (1.0, 3.3, 0.0), (1.6, 0.7)),),
+        (
+            HouseObject("sofa1", "Sofa", "a", (1.0, 3.3, 0.0), (1.6, 0.7)),
+            HouseObject("oven1", "Oven", "b", (1.0, 199.0, 0.0), (0.6, 0.6)),
+        ),
         Start("a", (2.0, 2.0, 0.0)),
         "Kitchen",
     )

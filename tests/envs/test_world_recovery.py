@@ -104,7 +104,9 @@ def test_every_failure_reason_is_reachable():
 
 
 def test_failure_reasons_reach_the_env_info_and_are_documented():
-    env = HouseEnv(layout=two_doors(start=(2.0, 2.0, 0.0)).validate())
+    # Room a is empty; the kitchen holds an oven, so that the house is valid.
+    oven = HouseObject("oven1", "Oven", "b", (7.5, 3.5, 0.0), (0.6, 0.6))
+    env = HouseEnv(layout=two_doors([oven], start=(2.0, 2.0, 0.0)).validate())
     _, info = env.reset(seed=0)
     assert info["failure"] is None
     _, _, _, _, info = env.step("findDoor()")

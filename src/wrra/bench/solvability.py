@@ -1,14 +1,15 @@
 """Validity means solvable: generated houses either validate and are solved, or are
 rejected with a reason.
 
-For each house of a generator family, :func:`run_solvability` draws the layout (a
-:class:`~wrra.errors.LayoutError` from the generator or from validation counts as
-*rejected*), then runs one episode of the oracle (:class:`~wrra.baselines.agents.
-OracleAgent`) and one of the paper's hand-written policy in
-:class:`~wrra.envs.house_env.HouseEnv`; an episode that does not reach the target
-room counts as *failed*, with the house and the reason (the last behavior failure,
-or how the episode ended; and when every room of the target class is empty, so that
-no agent can recognise one, that too). ``wrra bench solvability`` prints the report.
+For each house of a generator family, :func:`run_solvability` takes the seed's first
+draw (:func:`~wrra.envs.generator.draw_layout`, what
+:func:`~wrra.envs.generator.generate_layout` returns when that draw is valid) and
+validates it: a :class:`~wrra.errors.LayoutError` counts as *rejected*, with the
+faults (each naming the place). Every valid house gets one episode of the oracle
+(:class:`~wrra.baselines.agents.OracleAgent`) and one of the paper's hand-written
+policy in :class:`~wrra.envs.house_env.HouseEnv`; an episode that does not reach the
+target room counts as *failed*, with the house and the reason (the last behavior
+failure, or how the episode ended). ``wrra bench solvability`` prints the report.
 """
 
 from __future__ import annotations
@@ -18,9 +19,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from wrra.baselines.agents import OracleAgent, PolicyAgent
-from wrra.envs.generator import FAMILIES, generate_layout
+from wrra.envs.generator import FAMILIES, draw_layout
 from wrra.envs.house_env import HouseEnv
-from wrra.envs.layout import HouseLayout
 from wrra.errors import LayoutError
 from wrra.markdown import markdown_table
 from wrra.navigation.paper_policy import PaperPolicy
@@ -29,7 +29,6 @@ __all__ = [
     "AGENTS",
     "HouseResult",
     "SolvabilityReport",
-    "empty_target_reason",
     "format_report",
     "run_solvability",
 ]
@@ -101,18 +100,6 @@ def _episode(env: Any, agent: Any, seed: int) -> tuple[bool, str, int]:
     return False, end + (f" (last failure {last_failure})" if last_failure else ""), steps
 
 
-def empty_target_reason(layout: HouseLayout) -> str:
-    """Why no room of the target class can be recognised, or ``""``: a room is
-    recognised by the objects seen in it, so a layout whose target rooms are all
-    empty cannot be solved (validation does not reject it yet)."""
-    rooms = layout.rooms_of_class(layout.target)
-    furnished = {o.room for o in layout.objects}
-    if any(r.id in furnished for r in rooms):
-        return ""
-    names = ", ".join(repr(r.id) for r in rooms)
-    return f"no room of class {layout.target!r} holds an object (empty: {names})"
-
-
 def run_solvability(
     family: str, houses: int, *, start: int = 0, max_behaviors: int = 60
 ) -> SolvabilityReport:
@@ -133,19 +120,16 @@ def run_solvability(
     results: list[HouseResult] = []
     for house in range(start, start + houses):
         try:
-            layout = generate_layout(house, family=family)
+            layout = draw_layout(house, family=family)
             layout.validate()
         except LayoutError as exc:
-            results.append(HouseResult(house, "", "", "rejected", str(exc)))
+            results.append(HouseResult(house, "", "", "rejected", "; ".join(exc.faults)))
             continue
         env = HouseEnv(layout=layout, max_behaviors=max_behaviors)
         agents = {"oracle": OracleAgent(), "paper": PolicyAgent(PaperPolicy(), seed=house)}
-        empty = empty_target_reason(layout)
         for name in AGENTS:
             ok, reason, steps = _episode(env, agents[name], seed=house)
             status = "solved" if ok else "failed"
-            if not ok and empty:
-                reason += f"; {empty}"
             results.append(HouseResult(house, layout.name, name, status, reason, steps))
         env.close()
     return SolvabilityReport(family, houses, tuple(results))

@@ -34,11 +34,15 @@ __all__ = [
 # Sides of train and eval rooms.
 _MIN_SIDE, _MAX_SIDE = 3.0, 5.0
 _HALL_DEPTH = (3.0, 3.6)
-# Stress: rooms and corridors from 1 m wide, rooms up to 12 m long.
+# Stress: rooms and corridors from 1 m wide, rooms from 2 m up to 12 m long. Shorter
+# rooms could hold no object: furniture keeps DOOR_CLEARANCE (1.2 m) from each door's
+# centre, and a room is recognised only by the objects in it.
 _STRESS_SIDE = 1.0
 _STRESS_WIDTH = (1.0, 3.0)
-_STRESS_LENGTH = (1.0, 12.0)
+_STRESS_LENGTH = (2.0, 12.0)
 _STRESS_CORRIDOR = (1.0, 2.0)
+# The corridor runs on past its last doors at one end, so it too has room for objects.
+_STRESS_CORRIDOR_END = (1.6, 3.0)
 # Large: hallways narrower than the rooms.
 _LARGE_HALL_DEPTH = (2.0, 3.0)
 
@@ -170,7 +174,8 @@ def _stress_side(rng: np.random.Generator, low: float, high: float, p_low: float
 
 
 def corridor_plan(rng: np.random.Generator, n: int) -> FloorPlan:
-    """A corridor (room 0) with narrow, long rooms on one or both sides."""
+    """A corridor (room 0) with narrow, long rooms on one or both sides, running on
+    past the rooms at one end."""
     side = n - 1
     top = side if side <= 5 and rng.random() < 0.3 else math.ceil(side / 2)
     bottom = side - top
@@ -185,7 +190,10 @@ def corridor_plan(rng: np.random.Generator, n: int) -> FloorPlan:
     bottom_depths = [_stress_side(rng, *_STRESS_LENGTH, 0.2) for _ in range(bottom)]
     base = max(bottom_depths, default=0.0)
     y0, y1 = base, round(base + corridor, 3)
-    rects = [Rect(0.0, y0, length, y1)]
+    end = _stress_side(rng, *_STRESS_CORRIDOR_END, 0.0)
+    # The corridor's free end: past the last room, or before the first one.
+    x0, x1 = (0.0, round(length + end, 3)) if rng.random() < 0.5 else (-end, length)
+    rects = [Rect(x0, y0, x1, y1)]
     for i in range(top):
         depth = _stress_side(rng, *_STRESS_LENGTH, 0.2)
         rects.append(Rect(xs_top[i], y1, xs_top[i + 1], round(y1 + depth, 3)))

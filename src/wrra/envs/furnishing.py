@@ -3,7 +3,8 @@
 :func:`furnish` places 1 to 4 objects clear of door fronts and of the room's centre;
 :func:`furnish_to_the_limits` places up to six, as deep as a passage of
 :data:`~wrra.envs.dimensions.MIN_DOOR_WIDTH` across the room allows and as close to the
-doors as :data:`~wrra.envs.dimensions.DOOR_CLEARANCE` allows.
+doors as :data:`~wrra.envs.dimensions.DOOR_CLEARANCE` allows. Both give every room at
+least one object, or retry the draw: a room is recognised only by its objects.
 """
 
 from __future__ import annotations
@@ -157,41 +158,90 @@ def furnish_to_the_limits(
     rng: np.random.Generator, room: Room, doors: list[Door], kb: ConceptSource
 ) -> list[HouseObject]:
     """Objects along the walls, as deep as the passage across the room allows, as
-    close to door centres and to the room's centre as the rules allow."""
+    close to door centres and to the room's centre as the rules allow.
+
+    A room always gets at least one of its class's typical objects, which identify it
+    (each is most likely in that class, so any set of them is too): when no random
+    placement fits, every candidate is tried, smallest first, at evenly spaced spots
+    along every wall. A room where none fits cannot be recognised: the draw is retried
+    (:class:`~wrra.envs.floor_plans.RetryDraw`).
+    """
     candidates = list(dict.fromkeys(kb.typical_objects(room.room_class)))[:_CANDIDATES]
     if not candidates:
         raise RetryDraw
     rect = room.rect
     count = min(_STRESS_OBJECTS, 1 + int(rng.integers(0, 2 + int(rect.width * rect.height // 4))))
-    # Across each wall: the inner extent of the room perpendicular to it.
-    across = {0: rect.height, 2: rect.height, 1: rect.width, 3: rect.width}
-    depth_used = {0: 0.0, 1: 0.0, 2: 0.0, 3: 0.0}
-    door_points = [d.position for d in doors if room.id in d.rooms]
-    centre = rect.center
+    fitter = _StressFit(room, doors)
     placed: list[HouseObject] = []
     for _ in range(8 * count):
         if len(placed) >= count:
             break
         cls = candidates[int(rng.integers(len(candidates)))]
         side = int(rng.integers(4))
+        obj = fitter.fit(cls, side, float(rng.random()), placed)
+        if obj is not None:
+            placed.append(obj)
+            fitter.use(side, obj)
+    if not placed:
+        placed = fitter.first_fit(candidates)
+    return placed
+
+
+class _StressFit:
+    """Where an object may stand in a stress room: against a wall, leaving a passage
+    across the room, clear of its centre and of its door fronts."""
+
+    #: Spots tried along each wall when no random placement fitted.
+    SPOTS = 21
+
+    def __init__(self, room: Room, doors: list[Door]) -> None:
+        self.room = room
+        rect = room.rect
+        # Across each wall: the inner extent of the room perpendicular to it.
+        self.across = {0: rect.height, 2: rect.height, 1: rect.width, 3: rect.width}
+        self.depth_used = {0: 0.0, 1: 0.0, 2: 0.0, 3: 0.0}
+        self.door_points = [d.position for d in doors if room.id in d.rooms]
+
+    def fit(
+        self, cls: str, side: int, along: float, placed: list[HouseObject]
+    ) -> HouseObject | None:
+        """An object of class ``cls`` against wall ``side`` at ``along`` (in [0, 1] of
+        the wall's free span), its depth cut to what the passage allows; ``None`` when
+        it breaks a rule there."""
+        rect = self.room.rect
         w, d = FOOTPRINTS.get(cls, DEFAULT_FOOTPRINT)
-        limit = across[side] - WALL_THICKNESS - 2 * _GAP - _STRESS_PASSAGE
-        limit -= depth_used[(side + 2) % 4]
+        limit = self.across[side] - WALL_THICKNESS - 2 * _GAP - _STRESS_PASSAGE
+        limit -= self.depth_used[(side + 2) % 4]
         d = min(d, round(limit, 2))
         if d < 0.1:
-            continue
-        pose, fp, fits = _footprint_at(rect, side, float(rng.random()), (w, d))
+            return None
+        pose, fp, fits = _footprint_at(rect, side, along, (w, d))
         if not fits:
-            continue
-        obj = HouseObject(f"{room.id}_{len(placed) + 1}", cls, room.id, pose, fp)
+            return None
+        obj = HouseObject(f"{self.room.id}_{len(placed) + 1}", cls, self.room.id, pose, fp)
         poly = obj.corners()
-        if point_polygon_distance(*centre, poly) < _STRESS_CENTRE:
-            continue
-        if any(point_polygon_distance(x, y, poly) < DOOR_CLEARANCE + 0.01 for x, y in door_points):
-            continue
-        grown = HouseObject("", cls, room.id, pose, (fp[0] + 2 * _GAP, fp[1] + 2 * _GAP))
+        if point_polygon_distance(*rect.center, poly) < _STRESS_CENTRE:
+            return None
+        if any(
+            point_polygon_distance(x, y, poly) < DOOR_CLEARANCE + 0.01 for x, y in self.door_points
+        ):
+            return None
+        grown = HouseObject("", cls, self.room.id, pose, (fp[0] + 2 * _GAP, fp[1] + 2 * _GAP))
         if any(polygons_overlap(grown.corners(), other.corners()) for other in placed):
-            continue
-        placed.append(obj)
-        depth_used[side] = max(depth_used[side], d)
-    return placed
+            return None
+        return obj
+
+    def use(self, side: int, obj: HouseObject) -> None:
+        """Record the depth that ``obj`` takes from wall ``side``."""
+        self.depth_used[side] = max(self.depth_used[side], obj.footprint[1])
+
+    def first_fit(self, candidates: list[str]) -> list[HouseObject]:
+        """The smallest candidate at the first spot where it fits, in a fixed order."""
+        by_size = sorted(candidates, key=lambda c: math.prod(FOOTPRINTS.get(c, DEFAULT_FOOTPRINT)))
+        for cls in by_size:
+            for side in range(4):
+                for k in range(self.SPOTS):
+                    obj = self.fit(cls, side, k / (self.SPOTS - 1), [])
+                    if obj is not None:
+                        return [obj]
+        raise RetryDraw

@@ -18,12 +18,15 @@ room's centre. The robot starts at the centre of a room not of the target class.
 
 The held-out families test what ``train`` does not show:
 
-- ``stress`` (4 to 14 rooms): a corridor 1 to 2 m deep with rooms 1 to 3 m wide and up
-  to 12 m long on its sides, every door :data:`~wrra.envs.dimensions.MIN_DOOR_WIDTH`
-  wide, and furniture along the walls up to the clearance limits (a passage of
-  ``MIN_DOOR_WIDTH`` kept across each room, door fronts kept
-  :data:`~wrra.envs.dimensions.DOOR_CLEARANCE` clear). Some draws fail validation (the
-  furniture closes a passage); :func:`draw_layout` returns a draw as it is, and
+- ``stress`` (4 to 14 rooms): a corridor 1 to 2 m deep with rooms 1 to 3 m wide and 2
+  to 12 m long on its sides (the corridor runs on 1.6 to 3 m past the rooms at one
+  end), every door :data:`~wrra.envs.dimensions.MIN_DOOR_WIDTH` wide, and furniture
+  along the walls up to the clearance limits (a passage of ``MIN_DOOR_WIDTH`` kept
+  across each room, door fronts kept :data:`~wrra.envs.dimensions.DOOR_CLEARANCE`
+  clear). Every room, the corridor too, holds at least one object typical of its
+  class, so that it can be recognised (a room shorter than 2 m could hold none:
+  all of it would lie within ``DOOR_CLEARANCE`` of its door). Some draws may fail
+  validation; :func:`draw_layout` returns a draw as it is, and
   :func:`generate_layout` draws again until one validates.
 - ``large`` (9 to 14 rooms): two parallel hallways with a row of rooms between them and
   one outside each; every room between them opens onto both, so each hallway has 6 or
@@ -279,7 +282,9 @@ def _place_doors(
         width = float(rng.choice(widths))
         # Away from the wall's ends, which are the corners that furniture can use.
         margin = max(width / 2 + DOOR_WALL_MARGIN, min(1.0, (hi - lo) / 2))
-        along = round(float(rng.uniform(lo + margin, hi - margin)) / 0.05) * 0.05
+        # On a wall under 2 m both bounds are its middle, up to rounding: keep them ordered.
+        low = lo + margin
+        along = round(float(rng.uniform(low, max(low, hi - margin))) / 0.05) * 0.05
         along = round(min(max(along, lo + margin), hi - margin), 3)
         position = (c, along) if axis == "x" else (along, c)
         doors.append(Door(f"d{k + 1}", (ids[a], ids[b]), position, width))

@@ -17,6 +17,7 @@ Reading and writing JSON is :mod:`wrra.envs.layout_json`, the rules of a valid h
 from __future__ import annotations
 
 import os
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Protocol
@@ -62,6 +63,10 @@ class ConceptSource(Protocol):
     def objects(self) -> tuple[str, ...]: ...
 
     def resolve(self, obj: str) -> object: ...
+
+    def room_posterior(self, objects: Sequence[str], prior: str = "uniform") -> Mapping[str, float]:
+        """``P(room | objects)`` for every room class (a room is recognised by it)."""
+        ...
 
 
 @dataclass(frozen=True, slots=True)

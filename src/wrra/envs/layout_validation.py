@@ -24,8 +24,10 @@ whose ``faults`` lists them. The rules, in the order they are checked:
    doors join the same pair of rooms.
 7. **Objects** lie inside their room clear of the walls, overlap no other object and
    stay :data:`~wrra.envs.dimensions.DOOR_CLEARANCE` from every door centre.
-8. **Target and start.** A room of the target class exists; the start room is not of
-   that class and the robot's disc fits at the start pose.
+8. **Target and start.** A room of the target class exists, and one of them can be
+   recognised: it holds objects whose most likely room class (the KB's posterior)
+   is the target class. The start room is not of that class and the robot's disc
+   fits at the start pose.
 9. **Reachability.** Every room is reachable from the start through doors
    (:func:`~wrra.envs.door_graph.door_graph`), and inside each room the robot's
    footprint can move between all its doors and the start
@@ -58,6 +60,7 @@ from wrra.envs.door_graph import door_graph
 from wrra.envs.planar import EPS, point_polygon_distance, polygons_overlap, shared_wall
 from wrra.envs.traversal import room_passage_faults
 from wrra.errors import LayoutError, UnknownConceptError
+from wrra.perception.place_inference import most_likely_room
 from wrra.relational.logic import Atom, is_variable
 
 if TYPE_CHECKING:
@@ -194,6 +197,48 @@ def _object_class_fault(kb: ConceptSource, cls: str) -> str | None:
     except UnknownConceptError as exc:
         return f"unknown object class {cls!r}: {exc}"
     return None
+
+
+def _known_room(kb: ConceptSource, cls: str) -> str:
+    """The KB's room class for ``cls``: itself, or the class it backs off to."""
+    if cls in kb.rooms:
+        return cls
+    resolved = kb.resolve(cls)
+    return str(getattr(resolved, "used", resolved))
+
+
+def _unrecognisable_target(layout: HouseLayout, kb: ConceptSource) -> str | None:
+    """Why no room of the target class can be recognised, or ``None``.
+
+    A place is recognised by the objects seen in it: the robot believes the most
+    likely room class for them (the KB's posterior, ties to the class that sorts
+    first, as :mod:`wrra.perception.place_inference` decides). So a target room must
+    hold objects that, all seen, point to the target class. Rooms whose objects have
+    unknown classes are left to those faults.
+    """
+    target = _known_room(kb, layout.target)
+    held: dict[str, list[str]] = {}
+    for o in layout.objects:
+        held.setdefault(o.room, []).append(o.object_class)
+    reasons = []
+    for room in layout.rooms_of_class(layout.target):
+        classes = held.get(room.id, [])
+        if not classes:
+            reasons.append(f"{room.id!r} holds no object")
+            continue
+        try:
+            believed = most_likely_room(kb.room_posterior(classes))
+        except UnknownConceptError:
+            return None  # an unknown object class, reported as such
+        if believed == target:
+            return None
+        reasons.append(
+            f"the objects in {room.id!r} ({', '.join(sorted(classes))}) point to {believed!r}"
+        )
+    return (
+        f"no room of class {layout.target!r} can be recognised, and a room is recognised "
+        f"only by the objects in it: {'; '.join(reasons)}"
+    )
 
 
 def _id_faults(ids: Sequence[str], kind: str, section: str) -> list[str]:
@@ -374,6 +419,10 @@ def _rule_faults(layout: HouseLayout, kb: ConceptSource) -> list[str]:
         fault("target", why, geometric=False)
     elif not layout.rooms_of_class(layout.target):
         fault("target", f"no room of class {layout.target!r}", geometric=False)
+    else:
+        why = _unrecognisable_target(layout, kb)
+        if why:
+            fault("target", why, geometric=False)
     s = layout.start
     if s.room not in index:
         fault("start.room", f"no room {s.room!r}")
