@@ -10,6 +10,7 @@ import pytest
 from houses import hallway_house, kitchen_house, two_doors
 
 from wrra.baselines.agents import OracleAgent, run_episodes
+from wrra.envs import hlc
 from wrra.envs.config import WorldConfig
 from wrra.envs.costmap import DoorEstimate, LocalMap
 from wrra.envs.geometry import point_box_distance
@@ -67,6 +68,26 @@ def test_a_blocked_attempt_is_not_repeated_from_the_same_pose():
     # The spots that blocked stay marked: every later plan goes another way.
     assert robot.last_motion.routes[0] not in first_routes
     assert len(set(first_routes)) == len(first_routes)
+
+
+#: A low sideboard along the south wall; the robot at (2.0, 0.87) scrapes its top edge.
+BESIDE = HouseObject("box2", "Sideboard", "a", (2.0, 0.45, 0.0), (1.0, 0.3))
+
+
+@pytest.mark.parametrize(("objects", "marked"), [((BESIDE,), False), ((), True)])
+def test_a_stall_is_marked_blocked_only_when_no_mapped_obstacle_explains_it(
+    monkeypatch, objects, marked
+):
+    # Every drive stalls and the recoveries leave the robot where it is.
+    monkeypatch.setattr(hlc, "drive", lambda m, way, stop=None: "stalled")
+    monkeypatch.setattr(hlc, "back_off", lambda m, distance: None)
+    monkeypatch.setattr(hlc, "full_turn", lambda m, stop=None: False)
+    start = (2.0, 0.87, 0.0)  # facing d1, the sideboard (if there) beside the disc
+    robot = Controller(World(two_doors(list(objects), start=start)))
+    assert robot.go_to_door("d1").failure == "blocked"
+    # Scraping along mapped furniture is no unseen obstacle: a mark ahead of the disc
+    # could close the passage it is in.
+    assert bool(robot.place.blocked) is marked
 
 
 def test_every_failure_reason_is_reachable():

@@ -72,6 +72,13 @@ FAILURES: dict[str, str] = {
 
 #: The spot marked as blocked lies this far (metres) ahead of the disc's edge.
 _BLOCK_AHEAD_M = 0.1
+#: A disc this close (metres) to a mapped obstacle touches it: a stall there is
+#: explained by that contact, and is not marked as an unseen obstacle ahead.
+_TOUCH_M = 0.03
+#: The laser guard stopped the robot when this little (metres) more than its stop
+#: distance is free ahead (the free distance is estimated from a scan up to one laser
+#: period old).
+_GUARD_SLACK_M = 0.05
 #: goToDoor replans when the door's estimated front moves this far (metres).
 _FRONT_MOVED_M = 0.1
 #: A drive may end this far (metres) from a goal that lies inside the inflation.
@@ -313,6 +320,7 @@ class Controller:
                     self.place = new_place
                     # The door just passed bounds the new place too.
                     self._barred = {}
+                    self._door_widths.update(m.door_widths)
                     self._bar(new_place, door_id, (cx, cy), (nx, ny))
 
             m.on_tick = watch
@@ -408,10 +416,13 @@ class Controller:
                 return status
             # Something the laser does not show stopped the robot: mark it (even after
             # the last attempt, so that a later behavior goes another way). When the
-            # laser guard stopped it, the obstacle is mapped already, and a mark
-            # could close the only passage beside it.
-            if m.free_ahead() > c.stop_distance_m:
-                p = m.pose
+            # laser guard stopped it, or the disc touches a mapped obstacle (scraping
+            # along furniture in a tight passage), the obstacle is mapped already,
+            # and a mark ahead could close the only passage.
+            p = m.pose
+            touching = not m.place.clearance_free((p.x, p.y), c.robot_radius_m + _TOUCH_M)
+            guarded = m.free_ahead() <= c.stop_distance_m + _GUARD_SLACK_M
+            if not (guarded or touching):
                 ahead = c.robot_radius_m + _BLOCK_AHEAD_M
                 m.place.mark_blocked(
                     (p.x + ahead * math.cos(p.theta), p.y + ahead * math.sin(p.theta))
