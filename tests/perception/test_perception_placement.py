@@ -136,7 +136,8 @@ def test_place_extent_leaves_out_beams_through_known_doors():
     ext.add_scan(Pose(2.0, 2.0, 0.0), ranges, np.array([0.0, math.pi / 2]), 5.0)
     assert ext.box == pytest.approx((2.0, 2.0, 5.0, 4.0))
     ext.set_doors([door])
-    assert ext.box == pytest.approx((2.0, 4.0, 2.0, 4.0))
+    # The beam through the gap no longer counts; the box keeps the robot's spot.
+    assert ext.box == pytest.approx((2.0, 2.0, 2.0, 4.0))
 
 
 # -- the pose estimate ------------------------------------------------------------

@@ -73,6 +73,8 @@ _FRONT_MOVED_M = 0.1
 _GOAL_SHIFT_M = 0.3
 #: A frontier look point lies this far (metres) short of the beam end it explores.
 _FRONTIER_BACK_M = 1.0
+#: A survey skips a look point this close (metres) to where the robot turned around.
+_LOOKED_M = 0.5
 #: A survey visits at most this many frontier points.
 _MAX_FRONTIER_VISITS = 6
 #: Unless the door's wall was seen, goToDoor first heads this far (metres) from it.
@@ -451,6 +453,8 @@ class Controller:
         min_step = 2 * c.goal_tolerance_m if min_step is None else min_step
         place = self.place
         for point in self._look_points(m):
+            if any(math.dist(point, q) <= _LOOKED_M for q in place.looked_from):
+                continue  # turned around there already: a search cut short resumes
             if _dist(m.pose, point) > min_step and self._visit(m, point, stop):
                 return True
         reach = c.laser_range_m - _FRONTIER_BACK_M

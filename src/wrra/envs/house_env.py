@@ -24,7 +24,7 @@ from wrra.errors import ConfigError
 from wrra.kb import OmicsKB
 from wrra.navigation.spaces import BehaviorSpace, SituationSpace
 from wrra.navigation.vocabulary import parse_behavior
-from wrra.perception import PoseEstimator, SituationInference
+from wrra.perception import FrameLog, PoseEstimator, SituationInference
 from wrra.perception.detections import BehaviorResult
 from wrra.relational.logic import Atom, Situation
 
@@ -413,7 +413,9 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
             terms["invalid"] = -self.rewards.invalid_penalty
         else:
             driven = self.world.path_length
-            log = self._sensor_log()
+            # The estimate folds each frame as it is read, so the behavior steers by
+            # a pose corrected at every door marker in view.
+            log = self._sensor_log(FrameLog(self.perception.estimator))
             result = self._run(behavior)
             self._driven = self.world.path_length - driven
             self._situation = self.perception.update(behavior, result, self._drain(log))
@@ -433,10 +435,10 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
             self.render()
         return self._situation, reward, terminated, truncated, info
 
-    def _sensor_log(self) -> list:
+    def _sensor_log(self, log: list | None = None) -> list:
         """Start recording the sensor frames (perception reads every one of them)."""
         sensors = self.world._sensors
-        sensors.log = []
+        sensors.log = [] if log is None else log
         return sensors.log
 
     def _drain(self, log: list) -> list:

@@ -28,7 +28,7 @@ from wrra.perception.place_inference import (
     RoomKB,
     most_likely_room,
 )
-from wrra.perception.pose_estimate import DoorLandmark, PoseEstimator
+from wrra.perception.pose_estimate import DoorLandmark, FrameLog, PoseEstimator
 from wrra.perception.semantic_map import (
     KNOWROB,
     WRRA,
@@ -50,6 +50,7 @@ __all__ = [
     "DoorDetection",
     "DoorLandmark",
     "DoorNode",
+    "FrameLog",
     "MapBuilder",
     "ObjectDetection",
     "ObjectNode",

@@ -40,6 +40,7 @@ from wrra.perception.pose_estimate import DoorLandmark
 __all__ = [
     "BEYOND_MARGIN_M",
     "EXTENT_MARGIN_M",
+    "GAP_RUN_M",
     "GAP_TOLERANCE_M",
     "WALL_BIN_M",
     "WALL_SHARE",
@@ -154,39 +155,92 @@ def crosses_mask(
     return ok & (lateral <= half + GAP_TOLERANCE_M)
 
 
-def _walls_box(pts: np.ndarray) -> tuple[float, float, float, float]:
+def _outer_wall(d: np.ndarray) -> np.ndarray | None:
+    """Which of one side's points (``d``: their distances from the middle) lie in
+    its outermost wall bin; ``None`` without a wall bin."""
+    if len(d) == 0:
+        return None
+    bins = np.floor(d / WALL_BIN_M).astype(int)
+    counts = np.bincount(bins)
+    need = max(4, int(np.ceil(WALL_SHARE * len(d))))
+    walls = np.flatnonzero(counts >= need)
+    return None if len(walls) == 0 else bins == walls[-1]
+
+
+def _walls_box(pts: np.ndarray, origins: np.ndarray) -> tuple[float, float, float, float]:
     """The box between the outermost walls the scan points show on each side.
 
-    A wall is a bin of ``WALL_BIN_M`` along one axis that holds at least
-    ``WALL_SHARE`` of that side's points (at least 4): many beams end on one wall,
-    while the few that pass a door gap not known yet scatter beyond it. Without
-    such a bin the side's bound is the quantile ``1 - WALL_SHARE`` of its points.
+    Each side is measured from the middle of the places the robot scanned from. A
+    wall is a bin of ``WALL_BIN_M`` across the side that holds at least
+    ``WALL_SHARE`` of the side's points (at least 4): many beams end on one wall,
+    while the few that pass a door gap not known yet scatter beyond it. The walls
+    across one axis are found among the points that do not lie on the walls along
+    it: in a long, narrow room or corridor the long side walls take nearly every
+    beam and would drown its short end walls. A side whose end wall shows no such
+    bin (out of the laser's reach, or hit by too few beams) ends where its side
+    walls were last seen, or without side walls where its points stop being
+    contiguous (``GAP_RUN_M``; at its farthest point when it has only a handful).
+    The box always holds the scan origins.
     """
-    lo, hi = [], []
+    mid = np.median(origins, axis=0)
+    # Pass 1: the points on each axis' outermost walls, side by side.
+    on_wall = np.zeros((2, len(pts)), dtype=bool)
     for axis in (0, 1):
-        v = pts[:, axis]
-        mid = float(np.median(v))
-        for side, out in ((v[v <= mid], lo), (v[v > mid], hi)):
-            if len(side) == 0:
-                out.append(mid)
-                continue
-            sign = 1.0 if out is hi else -1.0
-            d = sign * (side - mid)  # distance from the middle, >= 0
-            bins = np.floor(d / WALL_BIN_M).astype(int)
-            counts = np.bincount(bins)
-            need = max(4, int(np.ceil(WALL_SHARE * len(side))))
-            walls = np.flatnonzero(counts >= need)
-            if len(walls):
-                edge = d[bins == walls[-1]].max()
+        for sign in (-1.0, 1.0):
+            d = sign * (pts[:, axis] - mid[axis])
+            side = np.flatnonzero(d >= 0)
+            wall = _outer_wall(d[side])
+            if wall is not None:
+                on_wall[axis, side[wall]] = True
+    # Pass 2: each side's wall among the points not on the walls along its axis.
+    bounds = {}
+    for axis in (0, 1):
+        along = on_wall[1 - axis]
+        for sign in (-1.0, 1.0):
+            d = sign * (pts[:, axis] - mid[axis])
+            side = d >= 0
+            ends = d[side & ~along]
+            wall = _outer_wall(ends)
+            if wall is not None:
+                edge = float(ends[wall].max())
+            elif (side & along).any():
+                edge = float(d[side & along].max())
+            elif side.sum() >= _PROFILE_POINTS:
+                rest = d[side]
+                bins = np.floor(rest / WALL_BIN_M).astype(int)
+                edge = float(rest[bins <= _contiguous_end(np.bincount(bins))].max())
+            elif side.any():
+                edge = float(d[side].max())  # too few points for a profile
             else:
-                edge = float(np.quantile(d, 1.0 - WALL_SHARE))
-            out.append(mid + sign * float(edge))
-    return (lo[0], lo[1], hi[0], hi[1])
+                edge = 0.0
+            edge = max(edge, float((sign * (origins[:, axis] - mid[axis])).max()))
+            bounds[axis, sign] = float(mid[axis] + sign * edge)
+    return (bounds[0, -1.0], bounds[1, -1.0], bounds[0, 1.0], bounds[1, 1.0])
 
 
 #: Bin width and share of a side's scan points that make a wall (see PlaceExtent).
 WALL_BIN_M = 0.2
 WALL_SHARE = 0.15
+#: Without a wall bin, a side's points end at the first empty stretch this long:
+#: the floor of the next room seen through a gap in the end wall (a room is deeper).
+GAP_RUN_M = 0.6
+#: Fewer points than this on a side show no profile: the side ends at its farthest.
+_PROFILE_POINTS = 8
+
+
+def _contiguous_end(counts: np.ndarray) -> int:
+    """The last bin of the run of occupied bins from bin 0, allowing empty
+    stretches shorter than :data:`GAP_RUN_M`."""
+    longest = max(1, round(GAP_RUN_M / WALL_BIN_M))
+    last, empty = 0, 0
+    for k, c in enumerate(counts):
+        if c:
+            last, empty = k, 0
+        else:
+            empty += 1
+            if empty >= longest:
+                break
+    return last
 
 
 class PlaceExtent:
@@ -228,6 +282,14 @@ class PlaceExtent:
         pts = np.stack([pose.x + r * np.cos(a), pose.y + r * np.sin(a)], axis=1)
         self.add_points(pts, (pose.x, pose.y))
 
+    def absorb(self, other: PlaceExtent) -> None:
+        """Add every scan point of ``other`` (the same place, mapped twice)."""
+        if other is self or not other._points:
+            return
+        self._origins.extend(other._origins)
+        self._points.extend(other._points)
+        self._dirty = True
+
     def set_doors(self, doors: Iterable[DoorLandmark]) -> None:
         """The place's known doors: beams through their gaps do not count."""
         doors = tuple(doors)
@@ -247,9 +309,8 @@ class PlaceExtent:
                 keep = np.ones(len(pts), dtype=bool)
                 for door in self._doors:
                     keep &= ~crosses_mask(origins, pts, door)
-                pts = pts[keep]
-                if len(pts):
-                    self._box = _walls_box(pts)
+                if keep.any():
+                    self._box = _walls_box(pts[keep], origins[keep])
         return self._box
 
     def contains(self, point: tuple[float, float], margin: float = EXTENT_MARGIN_M) -> bool:

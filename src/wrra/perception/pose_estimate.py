@@ -8,6 +8,13 @@ estimate's variance grows with the odometry's random walk and shrinks at each
 correction, a landmark keeps the variance the estimate had when it was placed.
 The map frame is the odometry frame at the start of the episode.
 
+A real robot's localisation runs continuously, not between tasks: heading drift
+over one long behavior (a search turning many times) would otherwise bend the map
+the planner draws from the laser. :meth:`PoseEstimator.observe_frame` folds one
+sensor frame (odometer stamp, then the door markers in view) as soon as it is read;
+:class:`FrameLog` calls it for every frame the sensors log, and perception later
+reads each frame's pose from the same call, so a frame is never folded twice.
+
 Without odometry noise the estimate is the odometry reading, exactly.
 
 >>> est = PoseEstimator(odometer_noise_m=0.02, bearing_noise_rad=0.01)
@@ -25,9 +32,9 @@ import math
 from dataclasses import dataclass
 
 from wrra.angles import wrap_angle
-from wrra.perception.detections import DoorDetection, Pose
+from wrra.perception.detections import DoorDetection, Pose, SensorFrame
 
-__all__ = ["DoorLandmark", "PoseEstimator"]
+__all__ = ["DoorLandmark", "FrameLog", "PoseEstimator"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -115,6 +122,8 @@ class PoseEstimator:
         self._var_xy = 0.0
         self._var_th = 0.0
         self._landmarks: dict[str, DoorLandmark] = {}
+        # id(frame) -> (frame, its pose): the frame is kept so that its id is not reused.
+        self._frames: dict[int, tuple[SensorFrame, Pose]] = {}
         self._pose = odometry
         return self._pose
 
@@ -175,6 +184,26 @@ class PoseEstimator:
         self._var_xy += self._var_th * dist * dist / 3.0
         self._pose = self.to_map(odometry)
         return self._pose
+
+    def observe_frame(self, frame: SensorFrame) -> Pose:
+        """Fold one sensor frame: move with its odometer stamp, then correct with each
+        door marker it holds; returns the estimate at that frame.
+
+        A frame is folded once: a later call with the same frame returns the pose of
+        the first, until :meth:`forget_frames`.
+        """
+        done = self._frames.get(id(frame))
+        if done is not None and done[0] is frame:
+            return done[1]
+        pose = self.predict(frame.origin) if frame.origin is not None else self._pose
+        for door in frame.doors or ():
+            pose = self.observe_door(door)
+        self._frames[id(frame)] = (frame, pose)
+        return pose
+
+    def forget_frames(self) -> None:
+        """Drop the record of folded frames (perception has read their poses)."""
+        self._frames = {}
 
     def door_position(self, door: DoorDetection, pose: Pose | None = None) -> tuple[float, float]:
         """Where a door detection puts the door centre, seen from ``pose`` (default:
@@ -244,3 +273,31 @@ def _closest(normals: tuple[float, ...], facing: float) -> float | None:
         if abs(wrap_angle(n - facing)) < math.pi / 2:
             return n
     return None
+
+
+class FrameLog(list):
+    """A sensor log that folds every frame into a pose estimate as it is logged.
+
+    Hand it to the sensors as their log: the estimate (and so a pose source reading
+    it, e.g. the behaviors' ``EstimatedPose``) is corrected at each door marker in
+    view while a behavior runs, not only once it has ended.
+
+    >>> est = PoseEstimator(odometer_noise_m=0.02)
+    >>> log = FrameLog(est)
+    >>> log.append(SensorFrame(Pose(1.0, 0.0, 0.0)))
+    >>> est.pose
+    Pose(x=1.0, y=0.0, theta=0.0)
+    """
+
+    def __init__(self, estimator: PoseEstimator) -> None:
+        super().__init__()
+        self.estimator = estimator
+
+    def append(self, frame: SensorFrame) -> None:
+        super().append(frame)
+        self.estimator.observe_frame(frame)
+
+    def __reduce__(self) -> tuple:
+        # A copy is a plain record of the frames: folding them again while unpickling
+        # would move the copied estimate twice.
+        return (list, (list(self),))

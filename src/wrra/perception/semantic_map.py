@@ -4,8 +4,9 @@ The map has a topological part and a conceptual part:
 
 * Topological: places ``p1``, ``p2``, ... named in order of first sighting (the
   robot starts in ``p1``; a place beyond a door becomes known when the robot stands
-  at that door and sees through it, or when it passes the door), doors with their
-  layout ids (``d1``, ...) and a global "visited" flag (true once the robot has
+  at that door and sees through it, or when it passes the door; a place then
+  recognised as one mapped before is merged into it, see :meth:`MapBuilder.merge`,
+  and its id is not used again), doors with their layout ids (``d1``, ...) and a global "visited" flag (true once the robot has
   passed through the door in either direction), and connections
   ``place -- door -- place``.
 * Conceptual: the objects seen, each with its class and the place it lies in
@@ -308,6 +309,8 @@ class MapBuilder:
         self._connections: list[Connection] = []
         self._beliefs: dict[tuple[str, bool], PlaceBelief] = {}
         self._glimpsed: set[str] = set()  # objects only seen through a door so far
+        self._named = 0  # places named so far (a merged place's id is never reused)
+        self._merged: dict[str, str] = {}  # merged place -> the place it became
 
     # -- places -------------------------------------------------------------------
 
@@ -316,8 +319,10 @@ class MapBuilder:
         return tuple(self._places)
 
     def new_place(self) -> str:
-        """Name the next place (``p<n+1>``); it is not yet visited."""
-        place = f"p{len(self._places) + 1}"
+        """Name the next place (``p<n+1>``, ``n`` the places named so far); it is not
+        yet visited."""
+        self._named += 1
+        place = f"p{self._named}"
         self._places.append(place)
         self._objects[place] = {}
         self._doors[place] = {}
@@ -326,6 +331,67 @@ class MapBuilder:
     def _check_place(self, place: str) -> None:
         if place not in self._objects:
             raise PerceptionError(f"unknown place {place!r} (places: {', '.join(self._places)})")
+
+    def resolve(self, place: str) -> str:
+        """The place ``place`` is now: itself, or the place it was merged into."""
+        while place in self._merged:
+            place = self._merged[place]
+        return place
+
+    def merge(self, keep: str, drop: str) -> None:
+        """Recognise ``drop`` as the same place as ``keep``: its objects, doors, links
+        and flags become ``keep``'s, and ``drop`` leaves the map (:meth:`resolve`
+        maps it to ``keep``). A door joins two places, so two places that the same
+        door leads to from ``keep`` and from ``drop`` are merged too.
+        """
+        self._check_place(keep)
+        self._check_place(drop)
+        if keep == drop:
+            return
+        for oid, cls in self._objects.pop(drop).items():
+            self._objects[keep][oid] = cls
+            self._object_places[oid] = [keep]
+        for door in self._doors.pop(drop):
+            self._doors[keep][door] = None
+        if drop in self._visited_places:
+            self._visited_places.discard(drop)
+            self._visited_places.add(keep)
+        if drop in self._explored:
+            self._explored.discard(drop)
+            self._explored.add(keep)
+        self._places.remove(drop)
+        self._merged[drop] = keep
+        self._changed(keep)
+        self._changed(drop)
+        # Links: (door, drop) -> x becomes (door, keep) -> x; x -> drop becomes keep.
+        also: list[tuple[str, str]] = []
+        beyond = self._beyond
+        self._beyond = {}
+        for (door, a), b in beyond.items():
+            a, b = (keep if a == drop else a), (keep if b == drop else b)
+            if a == b:
+                continue  # a door does not join a place to itself
+            held = self._beyond.get((door, a))
+            if held is not None and held != b:
+                also.append((held, b))
+                continue
+            self._beyond[(door, a)] = b
+        seen: set[tuple[str, str, str]] = set()
+        connections = []
+        for c in self._connections:
+            a, b = (keep if c.a == drop else c.a), (keep if c.b == drop else c.b)
+            if a == b:
+                continue
+            first, second = sorted((a, b), key=self._places.index)
+            if (first, second, c.door) not in seen:
+                seen.add((first, second, c.door))
+                connections.append(Connection(first, second, c.door))
+        self._connections = connections
+        for a, b in also:
+            a, b = self.resolve(a), self.resolve(b)
+            if a != b:
+                first, second = sorted((a, b), key=self._places.index)
+                self.merge(first, second)
 
     def enter(self, place: str) -> None:
         """Record that the robot is (or has been) in ``place``."""

@@ -20,6 +20,12 @@ Vocabulary, for the current place ``P``:
   give the places beyond doors their beliefs (in the semantic map and the
   ``targetLikelyBehind`` atoms); the robot's own place is judged only by what it
   saw in it.
+* A place is recognised when the robot comes back to it (by another door, or
+  after a place was named for it): a door marker seen with the face another place
+  saw it with (same side of the wall), or with the opposite face (that place is
+  beyond the door), or an object seen again from inside while the pose estimate
+  lies well inside that place's laser extent (:data:`REIDENTIFY_INSIDE_M`). The
+  two places are merged, objects, doors, links and extents together.
 * ``P`` has no object: ``inUnknownRoom()``. Until an ``exploration()`` has been run
   in ``P`` this is the whole situation (the paper's situation 4); once an
   exploration there found nothing, the door atoms below are added, so a room
@@ -66,11 +72,13 @@ inRoom(livingroom) ∧ nonTargetRoom(livingroom) ∧ seeNoDoors() ∧ notAllDoor
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Sequence
 from functools import lru_cache
 
 import numpy as np
 
+from wrra.angles import wrap_angle
 from wrra.errors import UnknownConceptError
 from wrra.kb.names import constant_name
 from wrra.perception.detections import (
@@ -86,7 +94,7 @@ from wrra.perception.pose_estimate import PoseEstimator
 from wrra.perception.semantic_map import MapBuilder, PerceptionError, SemanticMap
 from wrra.relational.logic import Atom, Situation
 
-__all__ = ["BEHIND_THRESHOLD", "BELIEF_THRESHOLD", "SituationInference"]
+__all__ = ["BEHIND_THRESHOLD", "BELIEF_THRESHOLD", "REIDENTIFY_INSIDE_M", "SituationInference"]
 
 #: ``inRoom(r)`` (and ``inTargetRoom()``) hold only when the place's posterior of
 #: ``r`` reaches this: ``r`` is more likely than every other room type together.
@@ -96,6 +104,10 @@ BELIEF_THRESHOLD = 0.5
 #: target type at least this posterior; ``targetUnlikelyBehind(d)`` when they make
 #: another type confidently (``BELIEF_THRESHOLD``) the place beyond.
 BEHIND_THRESHOLD = 0.5
+#: An object seen again marks a place mapped before only while the pose estimate lies
+#: this far (metres) inside that place's laser extent: an object misplaced across a
+#: wall lies near it, the robot standing in the room beyond does not.
+REIDENTIFY_INSIDE_M = 0.3
 
 IN_TARGET_ROOM = Atom("inTargetRoom")
 IN_UNKNOWN_ROOM = Atom("inUnknownRoom")
@@ -187,6 +199,11 @@ class SituationInference:
         self._frames_seen: dict[str, int] = {}  # object id -> frames it was seen in
         self._waiting: dict[str, list[tuple[ObjectDetection, Pose, str]]] = {}
         self._behaviors = 0
+        self._start_pose = Pose(0.0, 0.0, 0.0)  # the estimate when the last fold ended
+        # (place, door) -> map direction of the door marker's face seen from the place
+        self._faces: dict[tuple[str, str], float] = {}
+        # Places holding an object seen again, from inside, in the current place.
+        self._seen_elsewhere: set[str] = set()
 
     # -- episode ------------------------------------------------------------------
 
@@ -208,6 +225,8 @@ class SituationInference:
         self._frames_seen = {}
         self._waiting = {}
         self._behaviors = 0
+        self._faces = {}
+        self._seen_elsewhere = set()
         self.estimator.reset(frames[0].origin if frames[0].origin is not None else percept.pose)
         self._place = self._map.new_place()
         self._map.enter(self._place)
@@ -283,24 +302,30 @@ class SituationInference:
         m = self._require_map()
         est = self.estimator
         pending = crossed
-        side = self._door_side(crossed) if crossed is not None else None
+        # Which side of the crossed door the robot started the behavior on.
+        side = self._door_side(crossed, self._start_pose) if crossed is not None else None
         sightings: list[tuple[ObjectDetection, Pose, str]] = []
         for frame in frames:
-            pose = est.predict(frame.origin) if frame.origin is not None else est.pose
+            # The estimate may have folded the frame already, while the behavior ran
+            # (a FrameLog): then this is the pose it had at that frame.
+            pose = est.observe_frame(frame)
             if pending is not None:
                 if frame.laser_range < 0:
                     now = True
                 elif side is None:
                     now = frame is frames[-1]
                 else:
-                    now = self._door_side(pending) != side
+                    now = self._door_side(pending, pose) != side
                 if now:
                     self._cross(pending)
                     pending = None
             place = self._place
             for door in frame.doors or ():
-                pose = est.observe_door(door)
                 m.see_door(place, door.door_id)
+                if door.facing is not None:
+                    # The face of a marker points into the place it is seen from.
+                    face = wrap_angle(pose.theta + door.facing)
+                    self._faces.setdefault((place, door.door_id), face)
             if frame.laser is not None and frame.laser_angles is not None:
                 self._extent(place).add_scan(
                     pose,
@@ -311,6 +336,8 @@ class SituationInference:
             for d in frame.objects or ():
                 sightings.append((d, pose, place))
                 self._frames_seen[d.object_id] = self._frames_seen.get(d.object_id, 0) + 1
+        est.forget_frames()
+        self._start_pose = est.pose
         if pending is not None:
             self._cross(pending)
         # Place the objects once the behavior's doors and scans are all in, and only
@@ -324,6 +351,7 @@ class SituationInference:
                 self._place_object(*early)
             self._place_object(detection, pose, place)
         self._replace_objects()
+        self._reidentify()
 
     def _replace_objects(self) -> None:
         """Move objects whose every sighting from a place went through a door of it
@@ -358,18 +386,118 @@ class SituationInference:
             if beyond is None:
                 beyond = m.new_place()
                 m.link(target, place, beyond)
+            if not all(self._fits(beyond, q) for _, _, q, _ in from_here):
+                if held is not None:  # through that door and a second one
+                    m.remove_object(oid)
+                    self._unplaced.add(oid)
+                continue
             if held is None:
                 self._unplaced.discard(oid)
                 m.add_object(beyond, from_here[0][3], glimpse=True)
             elif beyond != held:
                 m.move_object(oid, beyond, glimpse=True)
 
-    def _door_side(self, door: str) -> bool | None:
-        """Which side of ``door``'s wall line the estimate is on (``None``: unknown)."""
+    # -- re-identification ----------------------------------------------------------
+
+    def _reidentify(self) -> None:
+        """Recognise a place the robot has mapped before, from what it sensed.
+
+        * A door marker seen from the current place with the face another place saw
+          it with: both places are on the same side of that door's wall, one room.
+        * A door marker seen from here and, with the opposite face, from another
+          place: that place is the one beyond the door (a door joins two places).
+        * An object seen here from inside that another visited place holds (seen
+          from inside it), while the estimate lies well inside that place's laser
+          extent: the robot is back in that place.
+
+        A recognised place is merged into the one named first (see
+        :meth:`MapBuilder.merge`), evidence and all.
+        """
+        m = self._require_map()
+        changed = True
+        while changed:
+            changed = False
+            here = self._place
+            for (place, door), face in list(self._faces.items()):
+                if place != here:
+                    continue
+                for (other, other_door), other_face in list(self._faces.items()):
+                    if other_door != door or other == here:
+                        continue
+                    if math.cos(other_face - face) > 0:
+                        self._merge(other, here)
+                        changed = True
+                        break
+                    beyond_here, beyond_other = m.beyond(door, here), m.beyond(door, other)
+                    if beyond_here not in (None, other):
+                        self._merge(other, beyond_here)  # both are the place beyond
+                    elif beyond_other not in (None, here):
+                        self._merge(here, beyond_other)  # both are the place here
+                    else:
+                        m.link(door, here, other)
+                        continue
+                    changed = True
+                    break
+                if changed:
+                    break
+            if changed:
+                continue
+            p = self.estimator.pose
+            for other in sorted(self._seen_elsewhere):
+                other = m.resolve(other)
+                ext = self._extents.get(other)
+                if (
+                    other != here
+                    and m.is_visited(other)
+                    and ext is not None
+                    and ext.box is not None
+                    and ext.contains((p.x, p.y), margin=-REIDENTIFY_INSIDE_M)
+                ):
+                    self._merge(other, here)
+                    changed = True
+                    break
+        self._seen_elsewhere = set()
+
+    def _merge(self, a: str, b: str) -> None:
+        """Merge places ``a`` and ``b`` (into the one named first) and move this
+        episode's records of the merged places with them."""
+        m = self._require_map()
+        a, b = m.resolve(a), m.resolve(b)
+        if a == b:
+            return
+        order = m.places
+        keep, drop = sorted((a, b), key=order.index)
+        m.merge(keep, drop)
+        r = m.resolve
+        extents: dict[str, PlaceExtent] = {}
+        for place, ext in self._extents.items():
+            held = extents.get(r(place))
+            if held is None:
+                extents[r(place)] = ext
+            else:
+                held.absorb(ext)
+        self._extents = extents
+        sightings: dict[tuple[str, str], tuple[tuple, tuple, ObjectDetection]] = {}
+        for (oid, place), seen in self._sightings.items():
+            sightings.setdefault((oid, r(place)), seen)
+        self._sightings = sightings
+        faces: dict[tuple[str, str], float] = {}
+        for (place, door), face in self._faces.items():
+            faces.setdefault((r(place), door), face)
+        self._faces = faces
+        self._surveyed = {r(p) for p in self._surveyed}
+        self._waiting = {
+            oid: [(d, pose, r(place)) for d, pose, place in seen]
+            for oid, seen in self._waiting.items()
+        }
+        self._seen_elsewhere = {r(p) for p in self._seen_elsewhere}
+        self._place = r(self._place)
+
+    def _door_side(self, door: str, p: Pose) -> bool | None:
+        """Which side of ``door``'s wall line pose ``p`` is on (``None``: unknown)."""
         mark = self.estimator.landmark(door)
         if mark is None or not mark.normals:
             return None
-        p = self.estimator.pose
         n = mark.normals[0]
         return (p.x - mark.position[0]) * np.cos(n) + (p.y - mark.position[1]) * np.sin(n) > 0
 
@@ -406,7 +534,12 @@ class SituationInference:
             if beyond is None:
                 beyond = m.new_place()
                 m.link(where, place, beyond)
-            m.add_object(beyond, detection, glimpse=True)
+            if self._fits(beyond, point):
+                m.add_object(beyond, detection, glimpse=True)
+            elif m.place_of(detection.object_id) is None:
+                # Outside what the laser measured of the place beyond the door: seen
+                # through a second door, further away.
+                self._unplaced.add(detection.object_id)
             return
         extent = self._extent(place)
         extent.set_doors(self._door_marks(place))
@@ -417,7 +550,19 @@ class SituationInference:
                 self._unplaced.add(detection.object_id)
             return
         self._unplaced.discard(detection.object_id)
+        held = m.place_of(detection.object_id)
+        if held is not None and held != place and not m.is_glimpsed(detection.object_id):
+            self._seen_elsewhere.add(held)
         m.add_object(place, detection)
+
+    def _fits(self, place: str, point: tuple[float, float]) -> bool:
+        """True unless the laser has measured ``place`` (the robot was in it) and
+        ``point`` lies outside that extent."""
+        ext = self._extents.get(place)
+        if ext is None:
+            return True
+        ext.set_doors(self._door_marks(place))
+        return ext.contains(point)
 
     def _check_objects(
         self, detections: Iterable[ObjectDetection], *, against_map: bool = True
