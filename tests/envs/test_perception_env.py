@@ -139,3 +139,27 @@ def test_pose_estimate_follows_the_robot_under_realistic_noise():
             break
     assert 0.0 < worst < 0.5
     assert env.pose_estimator.pose == info["pose_estimate"]
+
+
+def test_the_behaviors_steer_by_an_estimate_corrected_while_they_run():
+    # A long search (exploration of a hallway, with many turns) under realistic noise:
+    # the odometer's heading drift alone bends the pose by a metre over such a
+    # behavior; door markers seen along the way keep the pose the controller steers
+    # by close to the truth at every tick, not only once the behavior has ended.
+    env = HouseEnv(family="eval", world_config="realistic")
+    worst = 0.0
+    for house in (4, 14):
+        env.reset(seed=2, options={"house": house})
+        source = env.controller.pose
+        errors = []
+
+        def recorded(source=source, errors=errors):
+            p, t = source(), env.world.pose
+            errors.append(math.hypot(p.x - t.x, p.y - t.y))
+            return p
+
+        env.controller.pose = recorded
+        env.step("exploration()")
+        assert len(errors) > 100
+        worst = max(worst, *errors)
+    assert worst < 0.3

@@ -141,8 +141,8 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
     | ``seeVisitedDoor(d)`` | door ``d`` is seen and has been passed through |
     | ``notAllDoorsVisited()``, ``allDoorsVisited()`` | some / no known door is unvisited |
     | ``seeNextPlace(p)`` | at a door, the robot sees the adjacent place ``p`` through it |
-    | ``targetLikelyBehind(d)`` | door ``d`` seen; objects glimpsed through it: target P >= 0.5 |
-    | ``targetUnlikelyBehind(d)`` | door ``d`` seen; glimpsed objects: other type P >= 0.5 |
+    | ``targetLikelyBehind(d)`` | a door ``d`` of the place (in view or not): target P >= 0.5 |
+    | ``targetUnlikelyBehind(d)`` | a door ``d`` of the place: another type P >= 0.5 beyond it |
     | ``findDoor()`` | behavior: search the room until the door camera sees a new door |
     | ``goToDoor(d)`` | behavior: drive to the front of door ``d`` |
     | ``goToNextPlace(p)`` | behavior: pass through the door into the adjacent place ``p`` |
@@ -152,7 +152,9 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
     from the pose estimate of its frame and its range and bearing, and lies in the
     place beyond a door when its line of sight crosses that door's gap (see
     :mod:`wrra.perception.placement`); with false detections configured, an object
-    counts once seen in two frames. ``info["atom_probabilities"]`` gives each
+    counts once seen in two frames. The beyond-the-door atoms rest on the objects
+    glimpsed through ``d``, for each door seen from the place (in view now or
+    before). ``info["atom_probabilities"]`` gives each
     atom's probability; ``info["places"]`` every place's belief, glimpsed places
     included; ``info["pose_estimate"]`` the robot's pose estimate (odometry
     corrected at door markers, :attr:`pose_estimator`).

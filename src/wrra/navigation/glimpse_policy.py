@@ -8,13 +8,16 @@ second:
 
 1. an unvisited door in view with ``targetLikelyBehind``: go to it (or, standing at
    it, pass it);
-2. every unvisited door in view has ``targetUnlikelyBehind`` and not all doors of
+2. otherwise, a door of the place out of view with ``targetLikelyBehind`` (seen
+   from here before, the target glimpsed through it): ``findDoor()``, which turns
+   to the known doors not in view, rather than take a door in view;
+3. every unvisited door in view has ``targetUnlikelyBehind`` and not all doors of
    the place are visited: with probability ``skip`` (0 by default) look for
    another door (``findDoor()``) instead of taking one of them; the chance of
    taking one anyway bounds how long the robot keeps looking in a room whose
    doors all lead elsewhere. On the ``eval`` houses skipping did not pay (a door to
    a hallway often reads "not the target" yet leads to it), hence the default;
-3. otherwise the paper's rules (:data:`~wrra.navigation.paper_policy.PAPER_RULES`).
+4. otherwise the paper's rules (:data:`~wrra.navigation.paper_policy.PAPER_RULES`).
 """
 
 from __future__ import annotations
@@ -56,6 +59,11 @@ class GlimpsePolicy:
         likely = unvisited & args["targetLikelyBehind"]
         unlikely = unvisited & args["targetUnlikelyBehind"]
         at_next = [b for b in valid if b.predicate == "goToNextPlace"]
+        out_of_view = args["targetLikelyBehind"] - unvisited - args["seeVisitedDoor"]
+        if not likely and out_of_view and FIND_DOOR in valid:
+            # A door of this place with the target glimpsed beyond it, not in view:
+            # turn to it rather than take another door.
+            return {b: (1.0 if b == FIND_DOOR else 0.0) for b in valid}
         if likely:
             if at_next and len(unvisited) == 1 and not args["seeVisitedDoor"]:
                 chosen = at_next  # standing at the one door in view, unvisited

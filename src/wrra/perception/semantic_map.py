@@ -6,8 +6,9 @@ The map has a topological part and a conceptual part:
   robot starts in ``p1``; a place beyond a door becomes known when the robot stands
   at that door and sees through it, or when it passes the door; a place then
   recognised as one mapped before is merged into it, see :meth:`MapBuilder.merge`,
-  and its id is not used again), doors with their layout ids (``d1``, ...) and a global "visited" flag (true once the robot has
-  passed through the door in either direction), and connections
+  and its id is not used again), doors with their layout ids (``d1``, ...) and a
+  global "visited" flag (true once the robot has passed through the door in either
+  direction), and connections
   ``place -- door -- place``.
 * Conceptual: the objects seen, each with its class and the place it lies in
   (the place the robot was in, or the place beyond a door it was seen through: see

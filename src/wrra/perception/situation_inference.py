@@ -49,8 +49,9 @@ Vocabulary, for the current place ``P``:
   door for all of them; and, if the robot is at a door ``d`` it sees now,
   ``seeNextPlace(q)`` with ``q`` the place beyond ``d``: the known one if ``d`` was
   passed (or looked through) from ``P`` before, else a new place id reserved now
-  and used when the robot then passes ``d``. For each door ``d`` seen now whose
-  place beyond was glimpsed but not entered: ``targetLikelyBehind(d)`` when its
+  and used when the robot then passes ``d``. For each door ``d`` of ``P`` (seen
+  now, or from ``P`` before) whose place beyond was glimpsed but not entered:
+  ``targetLikelyBehind(d)`` when its
   objects give the target class a posterior of at least :data:`BEHIND_THRESHOLD`,
   ``targetUnlikelyBehind(d)`` when they make another class its room at
   :data:`BELIEF_THRESHOLD`.
@@ -660,8 +661,11 @@ class SituationInference:
         for door in doors_seen:
             visited = m.door_visited(door)
             atoms.append(_atom("seeVisitedDoor" if visited else "seeNonVisitedDoor", door))
-            atoms.extend(self._behind_atoms(m, place, door, probs))
         known = m.known_doors(place)
+        # What was glimpsed beyond every door of this place, in view now or seen
+        # from here before (a door out of view is one findDoor() away).
+        for door in sorted(known | set(doors_seen)):
+            atoms.extend(self._behind_atoms(m, place, door, probs))
         if place in self._surveyed and known and all(m.door_visited(d) for d in known):
             atoms.append(ALL_DOORS_VISITED)
         else:
@@ -734,7 +738,8 @@ class SituationInference:
         threshold: ``inRoom(r)`` for every room type of the current place's
         posterior, ``inTargetRoom()``, ``uncertainRoom()`` (1 - the best
         posterior), ``targetLikelyBehind(d)`` / ``targetUnlikelyBehind(d)`` for
-        each door in view with objects glimpsed beyond it (P(target) and 1 - it)."""
+        each door of the place with objects glimpsed beyond it (P(target) and
+        1 - it)."""
         self._require_map()
         return dict(self._probabilities)
 
