@@ -309,3 +309,17 @@ def test_an_object_seen_through_two_doors_is_not_given_to_the_room_between():
     assert inference.current_place == "p2"
     assert inference.map_builder.place_of("oven1") is None
     assert "oven1" in inference.unplaced_objects
+
+
+def test_doors_seen_while_crossing_the_door_line_do_not_merge_the_two_places():
+    inference = start_in_a(("d1", "d2"))
+    # The estimate passes d1's wall line a little before the robot does: in that
+    # frame the robot, still in A, reads d2's marker with A's face.
+    frames = [
+        frame(Pose(3.4, 2.0, 0.0), "A", ["d1"]),
+        frame(Pose(4.2, 2.0, 0.0), "A", ["d2"]),
+        frame(Pose(5.0, 2.0, 0.0)),
+    ]
+    cross(inference, "d1", frames)
+    assert inference.current_place == "p2"
+    assert set(inference.places()) == {"p1", "p2"}

@@ -95,7 +95,14 @@ from wrra.perception.pose_estimate import PoseEstimator
 from wrra.perception.semantic_map import MapBuilder, PerceptionError, SemanticMap
 from wrra.relational.logic import Atom, Situation
 
-__all__ = ["BEHIND_THRESHOLD", "BELIEF_THRESHOLD", "REIDENTIFY_INSIDE_M", "SituationInference"]
+__all__ = [
+    "BEHIND_THRESHOLD",
+    "BELIEF_THRESHOLD",
+    "CROSSING_ZONE_M",
+    "FACE_SIDE_M",
+    "REIDENTIFY_INSIDE_M",
+    "SituationInference",
+]
 
 #: ``inRoom(r)`` (and ``inTargetRoom()``) hold only when the place's posterior of
 #: ``r`` reaches this: ``r`` is more likely than every other room type together.
@@ -109,6 +116,14 @@ BEHIND_THRESHOLD = 0.5
 #: this far (metres) inside that place's laser extent: an object misplaced across a
 #: wall lies near it, the robot standing in the room beyond does not.
 REIDENTIFY_INSIDE_M = 0.3
+#: A door marker's face identifies the place it is seen from only while the pose
+#: estimate lies this far (metres) on the side the face points to (a door's front is
+#: 0.7 m from it; just after a crossing the estimate may still be on the old side).
+FACE_SIDE_M = 0.3
+#: While a behavior passes a door, the marker faces seen within this distance
+#: (metres) of its wall line identify no place (the estimate may be on the wrong
+#: side of it).
+CROSSING_ZONE_M = 0.5
 
 IN_TARGET_ROOM = Atom("inTargetRoom")
 IN_UNKNOWN_ROOM = Atom("inUnknownRoom")
@@ -321,12 +336,20 @@ class SituationInference:
                     self._cross(pending)
                     pending = None
             place = self._place
+            # Close to the wall line of the door being crossed, the place the
+            # estimate is in may lag (or lead) the truth: the faces seen from there
+            # do not identify a place.
+            settled = crossed is None or self._off_line(crossed, pose) >= CROSSING_ZONE_M
             for door in frame.doors or ():
                 m.see_door(place, door.door_id)
-                if door.facing is not None:
-                    # The face of a marker points into the place it is seen from.
+                if settled and door.facing is not None:
+                    # The face of a marker points into the place it is seen from, so
+                    # it names that place only with the estimate well on its side.
                     face = wrap_angle(pose.theta + door.facing)
-                    self._faces.setdefault((place, door.door_id), face)
+                    cx, cy = est.door_position(door, pose)
+                    ahead = (pose.x - cx) * math.cos(face) + (pose.y - cy) * math.sin(face)
+                    if ahead > FACE_SIDE_M:
+                        self._faces.setdefault((place, door.door_id), face)
             if frame.laser is not None and frame.laser_angles is not None:
                 self._extent(place).add_scan(
                     pose,
@@ -493,6 +516,15 @@ class SituationInference:
         }
         self._seen_elsewhere = {r(p) for p in self._seen_elsewhere}
         self._place = r(self._place)
+
+    def _off_line(self, door: str, p: Pose) -> float:
+        """How far (metres) pose ``p`` is from ``door``'s wall line (infinite when
+        the door's face was never seen)."""
+        mark = self.estimator.landmark(door)
+        if mark is None or not mark.normals:
+            return math.inf
+        n = mark.normals[0]
+        return abs((p.x - mark.position[0]) * math.cos(n) + (p.y - mark.position[1]) * math.sin(n))
 
     def _door_side(self, door: str, p: Pose) -> bool | None:
         """Which side of ``door``'s wall line pose ``p`` is on (``None``: unknown)."""
