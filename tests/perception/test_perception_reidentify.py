@@ -323,3 +323,32 @@ def test_doors_seen_while_crossing_the_door_line_do_not_merge_the_two_places():
     cross(inference, "d1", frames)
     assert inference.current_place == "p2"
     assert set(inference.places()) == {"p1", "p2"}
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    points=st.lists(st.tuples(st.floats(-20, 20), st.floats(-20, 20)), min_size=1, max_size=60),
+    origins=st.lists(st.tuples(st.floats(-20, 20), st.floats(-20, 20)), min_size=1),
+)
+def test_place_extent_of_any_scan_is_a_box_holding_its_origins(points, origins):
+    pts = np.array(points, dtype=float)
+    org = np.array([origins[k % len(origins)] for k in range(len(pts))], dtype=float)
+    ext = PlaceExtent()
+    ext._origins.append(org)  # each point seen from its own origin
+    ext._points.append(pts)
+    ext._dirty = True
+    x0, y0, x1, y1 = ext.box
+    assert x0 <= x1 and y0 <= y1
+    assert (org[:, 0] >= x0 - 1e-9).all() and (org[:, 0] <= x1 + 1e-9).all()
+    assert (org[:, 1] >= y0 - 1e-9).all() and (org[:, 1] <= y1 + 1e-9).all()
+
+
+def test_place_extent_of_scattered_points_far_from_the_robot():
+    # No wall anywhere, and nothing near the robot on the far side: the side
+    # ends at its points' contiguous run, wherever that starts.
+    xs = 3.0 + 0.1 * np.arange(10)
+    pts = np.stack([xs, np.linspace(-9.0, 9.0, 10)], axis=1)
+    ext = PlaceExtent()
+    ext.add_points(pts, (0.0, 0.0))
+    x0, _, x1, _ = ext.box
+    assert x0 == 0.0 and x1 == pytest.approx(3.9)

@@ -229,12 +229,19 @@ _PROFILE_POINTS = 8
 
 
 def _contiguous_end(counts: np.ndarray) -> int:
-    """The last bin of the run of occupied bins from bin 0, allowing empty
-    stretches shorter than :data:`GAP_RUN_M`."""
+    """The last bin of the run of occupied bins from the first occupied one,
+    allowing empty stretches shorter than :data:`GAP_RUN_M`.
+
+    >>> _contiguous_end(np.array([0, 0, 5, 0, 2, 0, 0, 0, 3]))
+    4
+    """
     longest = max(1, round(GAP_RUN_M / WALL_BIN_M))
-    last, empty = 0, 0
-    for k, c in enumerate(counts):
-        if c:
+    occupied = np.flatnonzero(counts)
+    if len(occupied) == 0:
+        return 0
+    last, empty = int(occupied[0]), 0
+    for k in range(last, len(counts)):
+        if counts[k]:
             last, empty = k, 0
         else:
             empty += 1
