@@ -76,12 +76,6 @@ def test_command_reports_counts_and_rejects_an_unknown_family(capsys):
     assert "unknown family 'nope'" in capsys.readouterr().err
 
 
-#: Stress houses whose target room the perception does not recognise although the
-#: robot saw its objects (a few objects at the far end of a 1 m wide room): the
-#: behaviors bring the robot there; the place's belief stays empty.
-_UNRECOGNISED_BY_PERCEPTION = frozenset({27, 30})
-
-
 def _oracle_solves(layout, seed):
     env = HouseEnv(layout=layout, max_behaviors=60)
     agent = OracleAgent()
@@ -99,7 +93,7 @@ def _oracle_solves(layout, seed):
 
 
 def test_the_oracle_solves_thirty_stress_houses():
-    seeds = [s for s in range(32) if s not in _UNRECOGNISED_BY_PERCEPTION]
+    seeds = range(30)
     unsolved = []
     for seed in seeds:
         layout = generate_layout(seed, family="stress")
