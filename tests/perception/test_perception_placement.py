@@ -268,3 +268,62 @@ def test_place_extent_ends_at_the_walls_not_at_scattered_hits_through_a_gap():
     ext.add_points(np.concatenate([walls, beyond]), (2.0, 2.0))
     assert ext.box == pytest.approx((0.0, 0.0, 4.0, 4.0), abs=1e-9)
     assert ext.contains((3.8, 2.0)) and not ext.contains((5.5, 2.0))
+
+
+def _ray_cast(origin: np.ndarray, angle: float, segments, max_range: float = 5.0) -> float:
+    """Distance from ``origin`` along ``angle`` to the nearest segment (or the range)."""
+    d = np.array([math.cos(angle), math.sin(angle)])
+    best = max_range
+    for p, q in segments:
+        p, e = np.array(p), np.array(q) - np.array(p)
+        den = -d[0] * e[1] + d[1] * e[0]
+        if abs(den) < 1e-12:
+            continue
+        w = p - origin
+        t = (-w[0] * e[1] + w[1] * e[0]) / den
+        s = (d[0] * w[1] - d[1] * w[0]) / den
+        if t > 1e-9 and 0.0 <= s <= 1.0:
+            best = min(best, t)
+    return best
+
+
+def _extent_of(segments, xs) -> PlaceExtent:
+    """The extent scanned from (x, 5.1) for each x, facing +x (beams over [-90°, 90°])."""
+    ext = PlaceExtent()
+    angles = np.linspace(-math.pi / 2, math.pi / 2, 45)
+    for x in xs:
+        o = np.array([x, 5.1])
+        r = np.array([_ray_cast(o, a, segments) for a in angles])
+        hit = r < 5.0
+        pts = o + r[hit, None] * np.stack([np.cos(angles[hit]), np.sin(angles[hit])], axis=1)
+        ext.add_points(pts, (float(o[0]), float(o[1])))
+    return ext
+
+
+# A room [0, 3] x [0, 7] whose side walls run on, past its end wall y = 7, as the side
+# walls of the room beyond ([0, 3] x [7, 10.3]).
+SIDE_WALLS = [((0.0, 0.0), (0.0, 10.3)), ((3.0, 0.0), (3.0, 10.3)), ((0.0, 0.0), (3.0, 0.0))]
+
+
+def test_place_extent_ends_at_a_wall_with_a_gap_not_at_a_face_seen_through_it():
+    # The end wall has a door gap (x in [1.05, 2.05]) not known yet; through it the
+    # beams reach a shower's front face (y = 9.3) in the room beyond.
+    segments = [
+        *SIDE_WALLS,
+        ((0.0, 7.0), (1.05, 7.0)),
+        ((2.05, 7.0), (3.0, 7.0)),
+        ((0.0, 10.3), (3.0, 10.3)),
+        ((1.65, 9.3), (2.55, 9.3)),
+    ]
+    ext = _extent_of(segments, (0.3, 0.6, 0.9))
+    assert ext.box[3] == pytest.approx(7.0)
+    assert ext.contains((2.0, 6.7))
+    assert not ext.contains((2.1, 9.77))  # the shower is in the room beyond
+
+
+def test_place_extent_ends_at_the_wall_behind_a_piece_of_furniture():
+    # A closed end wall with a wardrobe's front face (y = 6.4) before it: the beams
+    # reach the wall beside the wardrobe, not through it.
+    segments = [*SIDE_WALLS, ((0.0, 7.0), (3.0, 7.0)), ((1.0, 6.4), (2.2, 6.4))]
+    for xs in ((0.3, 0.6, 0.9), (1.5, 2.5)):
+        assert _extent_of(segments, xs).box[3] == pytest.approx(7.0)

@@ -167,6 +167,54 @@ def _outer_wall(d: np.ndarray) -> np.ndarray | None:
     return None if len(walls) == 0 else bins == walls[-1]
 
 
+def _seen_through(
+    inner: np.ndarray,
+    outer: np.ndarray,
+    d: np.ndarray,
+    lat: np.ndarray,
+    od: np.ndarray,
+    olat: np.ndarray,
+) -> bool:
+    """True when most beams to the ``outer`` wall bin pass through a gap of the
+    nearer ``inner`` one: they cross its line between its points, with at least
+    :data:`GAP_SIDE_POINTS` of them on either side (a stray hit or two beside a
+    piece of furniture makes no gap). ``d`` / ``lat``: the side's points across and
+    along the side, ``od`` / ``olat``: their scan origins'.
+    """
+    line = float(np.median(d[inner]))
+    lats = np.sort(lat[inner])
+    o_d, o_lat, p_d, p_lat = od[outer], olat[outer], d[outer], lat[outer]
+    ahead = (o_d < line) & (p_d > line)
+    t = np.where(ahead, (line - o_d) / np.where(ahead, p_d - o_d, 1.0), 0.0)
+    cross = o_lat + t * (p_lat - o_lat)
+    left = np.searchsorted(lats, cross)
+    through = ahead & (left >= GAP_SIDE_POINTS) & (len(lats) - left >= GAP_SIDE_POINTS)
+    return bool(through.sum() * 2 > len(p_d))
+
+
+def _end_wall(
+    d: np.ndarray, lat: np.ndarray, od: np.ndarray, olat: np.ndarray
+) -> np.ndarray | None:
+    """Which of a side's points lie in its end wall: the outermost wall bin (as
+    :func:`_outer_wall`) not seen through a gap of a nearer one. A door not known yet
+    in the end wall lets beams reach the room beyond; where they end on a flat face
+    (a wall or a large object there) they make a bin of their own, farther out."""
+    if len(d) == 0:
+        return None
+    bins = np.floor(d / WALL_BIN_M).astype(int)
+    counts = np.bincount(bins)
+    need = max(4, int(np.ceil(WALL_SHARE * len(d))))
+    walls = np.flatnonzero(counts >= need)
+    if len(walls) == 0:
+        return None
+    chosen = int(walls[0])
+    for b in walls[1:]:
+        if _seen_through(bins == chosen, bins == b, d, lat, od, olat):
+            break
+        chosen = int(b)
+    return bins == chosen
+
+
 def _walls_box(pts: np.ndarray, origins: np.ndarray) -> tuple[float, float, float, float]:
     """The box between the outermost walls the scan points show on each side.
 
@@ -199,8 +247,14 @@ def _walls_box(pts: np.ndarray, origins: np.ndarray) -> tuple[float, float, floa
         for sign in (-1.0, 1.0):
             d = sign * (pts[:, axis] - mid[axis])
             side = d >= 0
-            ends = d[side & ~along]
-            wall = _outer_wall(ends)
+            pick = side & ~along
+            ends = d[pick]
+            wall = _end_wall(
+                ends,
+                pts[pick, 1 - axis],
+                sign * (origins[pick, axis] - mid[axis]),
+                origins[pick, 1 - axis],
+            )
             if wall is not None:
                 edge = float(ends[wall].max())
             elif (side & along).any():
@@ -224,6 +278,9 @@ WALL_SHARE = 0.15
 #: Without a wall bin, a side's points end at the first empty stretch this long:
 #: the floor of the next room seen through a gap in the end wall (a room is deeper).
 GAP_RUN_M = 0.6
+#: A wall bin has a gap (a door) where a beam crosses its line with at least this
+#: many of its points on either side.
+GAP_SIDE_POINTS = 3
 #: Fewer points than this on a side show no profile: the side ends at its farthest.
 _PROFILE_POINTS = 8
 
