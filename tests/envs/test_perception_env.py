@@ -163,3 +163,43 @@ def test_the_behaviors_steer_by_an_estimate_corrected_while_they_run():
         assert len(errors) > 100
         worst = max(worst, *errors)
     assert worst < 0.3
+
+
+def three_rooms_in_a_row() -> HouseLayout:
+    """A living room, a kitchen and a bathroom in a row, their doors in line: from
+    the living room a shower in the bathroom is seen through both doors."""
+    return HouseLayout(
+        "two-doors",
+        (
+            Room("living", "LivingRoom", Rect(0, 0, 6, 4)),
+            Room("kitchen", "Kitchen", Rect(6, 0, 9, 4)),
+            Room("bath", "BathRoom", Rect(9, 0, 12, 4)),
+        ),
+        (
+            Door("d1", ("living", "kitchen"), (6.0, 2.0), 0.9),
+            Door("d2", ("kitchen", "bath"), (9.0, 2.2), 1.0),
+        ),
+        (
+            HouseObject("tv1", "Television", "living", (4.6, 0.25, 0.0), (1.0, 0.4)),
+            HouseObject("fridge1", "Refrigerator", "kitchen", (6.4, 3.6, 0.0), (0.7, 0.7)),
+            HouseObject("shower1", "Shower", "bath", (11.0, 2.2, 0.0), (0.9, 0.9)),
+        ),
+        Start("living", (2.0, 2.0, 0.0)),
+        "BathRoom",
+    )
+
+
+@pytest.mark.parametrize("preset", ["ideal", "realistic"])
+def test_an_object_glimpsed_through_two_doors_leaves_the_room_between_once_measured(preset):
+    env = HouseEnv(layout=three_rooms_in_a_row(), world_config=preset)
+    situation, info = env.reset(seed=0)
+    situation, *_ = env.step("goToDoor(d1)")
+    # Seen through d1 (and on through d2): taken for the place beyond d1 for now.
+    assert situation.holds("targetLikelyBehind", "d1")
+    assert env.perception.map_builder.place_of("shower1") == "p2"
+    situation, _, terminated, _, info = env.step("goToNextPlace(p2)")
+    # In p2 the laser measures its far wall: the shower lies beyond it.
+    assert info["place"] == "p2"
+    assert env.perception.map_builder.place_of("shower1") != "p2"
+    assert "shower1" not in env.semantic_map.place("p2").objects
+    assert not terminated and not situation.holds("inRoom", "bathroom")

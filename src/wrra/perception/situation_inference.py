@@ -389,6 +389,12 @@ class SituationInference:
             if held is None and oid not in self._unplaced:
                 continue
             if held is not None and m.is_glimpsed(oid):
+                # Glimpsed through a door into a place the laser has measured since
+                # (the robot went in): an object outside that extent was seen
+                # through a second door, beyond it.
+                if not any(self._fits(held, q) for p, _, q, _ in seen if p != held):
+                    m.remove_object(oid)
+                    self._unplaced.add(oid)
                 continue
             first = held if held is not None else seen[0][0]
             from_here = [s for s in seen if s[0] == first]
@@ -569,6 +575,8 @@ class SituationInference:
                 m.link(where, place, beyond)
             if self._fits(beyond, point):
                 m.add_object(beyond, detection, glimpse=True)
+                if m.place_of(detection.object_id) is not None:
+                    self._unplaced.discard(detection.object_id)
             elif m.place_of(detection.object_id) is None:
                 # Outside what the laser measured of the place beyond the door: seen
                 # through a second door, further away.
