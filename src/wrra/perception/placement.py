@@ -13,7 +13,8 @@ sensed:
   unplaced). The gap test is generous (``GAP_TOLERANCE_M``): a camera may see a
   large object by one corner through the gap while its centre lies well aside;
 * the extent of the current place measured by the laser (on each side the
-  outermost wall its scan points show, leaving out beams through a known door;
+  outermost wall its scan points show, leaving out beams through a known door
+  and faces seen through a gap in a nearer wall;
   see :class:`PlaceExtent`): an object well outside it (by ``EXTENT_MARGIN_M``)
   was seen through a door not yet known and is left unplaced rather than given to
   the wrong place;
@@ -224,7 +225,9 @@ def _walls_box(pts: np.ndarray, origins: np.ndarray) -> tuple[float, float, floa
     while the few that pass a door gap not known yet scatter beyond it. The walls
     across one axis are found among the points that do not lie on the walls along
     it: in a long, narrow room or corridor the long side walls take nearly every
-    beam and would drown its short end walls. A side whose end wall shows no such
+    beam and would drown its short end walls; an end wall bin seen through a gap of
+    a nearer one (a door not known yet) is not the end wall (:func:`_end_wall`).
+    A side whose end wall shows no such
     bin (out of the laser's reach, or hit by too few beams) ends where its side
     walls were last seen, or without side walls where its points stop being
     contiguous (``GAP_RUN_M``; at its farthest point when it has only a handful).
