@@ -19,7 +19,9 @@ Vocabulary, for the current place ``P``:
   ``kb.room_posterior([class of each object], prior="uniform")``. Glimpsed objects
   give the places beyond doors their beliefs (in the semantic map and the
   ``targetLikelyBehind`` atoms); the robot's own place is judged only by what it
-  saw in it.
+  saw in it. Once the robot has been in a glimpsed place, an object glimpsed into it
+  that lies outside the laser's extent of it (seen on through a second door) is
+  taken out of it.
 * A place is recognised when the robot comes back to it (by another door, or
   after a place was named for it): a door marker seen with the face another place
   saw it with (same side of the wall), or with the opposite face (that place is
