@@ -39,7 +39,7 @@ import numpy as np
 from wrra.angles import wrap_angle
 from wrra.envs.config import WorldConfig
 from wrra.envs.geometry import Boxes, RoomView, StaticGeometry, hit_times
-from wrra.envs.layout_types import Rect
+from wrra.envs.layout_types import HouseObject, Rect
 from wrra.perception.detections import DoorDetection, ObjectDetection, Pose, SensorFrame
 
 __all__ = ["Frame", "SensorSuite", "camera_names"]
@@ -641,13 +641,11 @@ _VIEW_INDICES: weakref.WeakKeyDictionary[StaticGeometry, dict[tuple[str, bool], 
 )
 
 
-def _box_meets_rect(obj: object, r: Rect) -> bool:
-    """Whether an object's footprint box reaches into the closed rectangle ``r``."""
-    x, y, th = obj.pose  # type: ignore[attr-defined]
-    w, d = obj.footprint  # type: ignore[attr-defined]
-    c, s = abs(math.cos(th)), abs(math.sin(th))
-    ex, ey = c * w / 2 + s * d / 2, s * w / 2 + c * d / 2
-    return x - ex <= r.x1 and x + ex >= r.x0 and y - ey <= r.y1 and y + ey >= r.y0
+def _box_meets_rect(obj: HouseObject, r: Rect) -> bool:
+    """Whether an object's footprint box (its bounding box) reaches into the closed
+    rectangle ``r``: a conservative test, since it only decides what is cast."""
+    xs, ys = zip(*obj.corners(), strict=True)
+    return min(xs) <= r.x1 and max(xs) >= r.x0 and min(ys) <= r.y1 and max(ys) >= r.y0
 
 
 def _openings(

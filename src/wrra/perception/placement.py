@@ -156,15 +156,21 @@ def crosses_mask(
     return ok & (lateral <= half + GAP_TOLERANCE_M)
 
 
+def _wall_bins(d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The bin of each of one side's points (``d``: their distances from the middle)
+    and the bins, nearest first, that hold enough of them to be a wall: at least
+    ``WALL_SHARE`` of the side's points, and at least 4."""
+    bins = np.floor(d / WALL_BIN_M).astype(int)
+    need = max(4, int(np.ceil(WALL_SHARE * len(d))))
+    return bins, np.flatnonzero(np.bincount(bins) >= need)
+
+
 def _outer_wall(d: np.ndarray) -> np.ndarray | None:
     """Which of one side's points (``d``: their distances from the middle) lie in
     its outermost wall bin; ``None`` without a wall bin."""
     if len(d) == 0:
         return None
-    bins = np.floor(d / WALL_BIN_M).astype(int)
-    counts = np.bincount(bins)
-    need = max(4, int(np.ceil(WALL_SHARE * len(d))))
-    walls = np.flatnonzero(counts >= need)
+    bins, walls = _wall_bins(d)
     return None if len(walls) == 0 else bins == walls[-1]
 
 
@@ -202,10 +208,7 @@ def _end_wall(
     (a wall or a large object there) they make a bin of their own, farther out."""
     if len(d) == 0:
         return None
-    bins = np.floor(d / WALL_BIN_M).astype(int)
-    counts = np.bincount(bins)
-    need = max(4, int(np.ceil(WALL_SHARE * len(d))))
-    walls = np.flatnonzero(counts >= need)
+    bins, walls = _wall_bins(d)
     if len(walls) == 0:
         return None
     chosen = int(walls[0])

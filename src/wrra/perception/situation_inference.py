@@ -525,22 +525,25 @@ class SituationInference:
         self._seen_elsewhere = {r(p) for p in self._seen_elsewhere}
         self._place = r(self._place)
 
-    def _off_line(self, door: str, p: Pose) -> float:
-        """How far (metres) pose ``p`` is from ``door``'s wall line (infinite when
-        the door's face was never seen)."""
-        mark = self.estimator.landmark(door)
-        if mark is None or not mark.normals:
-            return math.inf
-        n = mark.normals[0]
-        return abs((p.x - mark.position[0]) * math.cos(n) + (p.y - mark.position[1]) * math.sin(n))
-
-    def _door_side(self, door: str, p: Pose) -> bool | None:
-        """Which side of ``door``'s wall line pose ``p`` is on (``None``: unknown)."""
+    def _line_offset(self, door: str, p: Pose) -> float | None:
+        """Pose ``p``'s signed distance (metres) from ``door``'s wall line, along the
+        door's first known normal (``None`` when its face was never seen)."""
         mark = self.estimator.landmark(door)
         if mark is None or not mark.normals:
             return None
         n = mark.normals[0]
-        return (p.x - mark.position[0]) * np.cos(n) + (p.y - mark.position[1]) * np.sin(n) > 0
+        return (p.x - mark.position[0]) * math.cos(n) + (p.y - mark.position[1]) * math.sin(n)
+
+    def _off_line(self, door: str, p: Pose) -> float:
+        """How far (metres) pose ``p`` is from ``door``'s wall line (infinite when
+        the door's face was never seen)."""
+        offset = self._line_offset(door, p)
+        return math.inf if offset is None else abs(offset)
+
+    def _door_side(self, door: str, p: Pose) -> bool | None:
+        """Which side of ``door``'s wall line pose ``p`` is on (``None``: unknown)."""
+        offset = self._line_offset(door, p)
+        return None if offset is None else offset > 0
 
     def _cross(self, door: str) -> None:
         m = self._require_map()
