@@ -93,14 +93,12 @@ def _oracle_solves(layout, seed):
 
 
 def test_the_oracle_solves_thirty_stress_houses():
-    seeds = range(30)
     unsolved = []
-    for seed in seeds:
+    for seed in range(30):
         layout = generate_layout(seed, family="stress")
         ok, failures = _oracle_solves(layout, seed)
         if not ok:
             unsolved.append((seed, failures[-3:]))
-    assert len(seeds) == 30
     assert not unsolved, unsolved
 
 
