@@ -330,13 +330,18 @@ def hit_times(boxes: Boxes, origin: np.ndarray, rays: np.ndarray) -> np.ndarray:
     neg_origin = boxes.offset - boxes.to_local @ origin  # (2B,)
     # A tiny offset keeps axis-parallel rays off an exact 0 (which would give inf - inf).
     local = (rays + 1e-12) @ boxes.to_local_t  # (R, 2B): x then y components
-    inv = 1.0 / local
+    # The same arithmetic as ``lo = mid - span``, ``hi = mid + span`` with
+    # ``mid = neg_origin / local``, ``span = half / |local|``, in place where it can
+    # be: at these sizes numpy's cost is mostly per array made.
+    inv = np.divide(1.0, local, out=local)
     mid = neg_origin * inv
-    span = boxes.half_flat * np.abs(inv)
+    span = np.multiply(boxes.half_flat, np.abs(inv, out=inv), out=inv)
     lo = mid - span
-    hi = mid + span
-    enter = np.maximum(np.maximum(lo[:, :b], lo[:, b:]), 0.0)
-    leave = np.minimum(np.minimum(hi[:, :b], hi[:, b:]), 1.0)
+    hi = np.add(mid, span, out=mid)
+    enter = np.maximum(lo[:, :b], lo[:, b:])
+    np.maximum(enter, 0.0, out=enter)
+    leave = np.minimum(hi[:, :b], hi[:, b:])
+    np.minimum(leave, 1.0, out=leave)
     return np.where(enter <= leave, enter, 1.0)
 
 

@@ -30,13 +30,14 @@ noise-free default consumes no randomness.
 
 from __future__ import annotations
 
+import functools
 import math
 import weakref
 from dataclasses import dataclass, replace
 
 import numpy as np
 
-from wrra.angles import wrap_angle
+from wrra.angles import TWO_PI, wrap_angle
 from wrra.envs.config import WorldConfig
 from wrra.envs.geometry import Boxes, RoomView, StaticGeometry, hit_times
 from wrra.envs.layout_types import HouseObject, Rect
@@ -51,6 +52,7 @@ SKIP_TOLERANCE_RAD = 1e-6
 #: A sight line counts as crossing a wall only this far (metres) inside the wall's
 #: extent along the room's edge; nearer a door jamb it is cast.
 _OPENING_MARGIN_M = 1e-6
+_PI = math.pi
 
 
 def camera_names(offsets: tuple[float, ...]) -> tuple[str, ...]:
@@ -149,6 +151,7 @@ class SensorSuite:
         # Odometry: the true pose it last integrated to and its reading there.
         self._odom_true: tuple[float, float, float] | None = None
         self._odom_reading = Pose(0.0, 0.0, 0.0)
+        self._odom_noise = (c.odometer_noise_m, c.odometer_noise_rad, c.odometer_turn_noise_rad)
         # The last camera frame: (x, y, th, room, objects, doors) for reuse.
         self._last_frame: tuple | None = None
         self._full_views: dict[str, RoomView] = {}
@@ -295,13 +298,13 @@ class SensorSuite:
         n_escaped = 0
         rays2: list[np.ndarray] = []
         if beams is not None:
-            laser_out = tt[:n_laser].min(axis=1, initial=1.0)
+            laser_out = _min_rows(tt[:n_laser], initial=1.0)
             # A beam counts as stopped in pass 1 only if it stopped inside the room:
             # a wall box of this room may run on past it, behind another room's box.
-            hx = x + laser_out * beams[:, 0]
-            hy = y + laser_out * beams[:, 1]
-            cx, cy, hw, hh = vi.padded
-            inside = (np.abs(hx - cx) <= hw) & (np.abs(hy - cy) <= hh)
+            hits = beams * laser_out[:, None]
+            hits += origin
+            hits -= vi.padded_center
+            inside = _all_rows(np.abs(hits, out=hits) <= vi.padded_half)
             escaped = np.flatnonzero((laser_out >= 1.0) | ~inside)
             n_escaped = len(escaped)
             if n_escaped:
@@ -318,7 +321,7 @@ class SensorSuite:
         )
         if laser_out is not None:
             if n_escaped:
-                laser_out[escaped] = tt2[:n_escaped].min(axis=1, initial=1.0)
+                laser_out[escaped] = _min_rows(tt2[:n_escaped], initial=1.0)
             laser_out = laser_out * c.laser_range_m
             if c.laser_noise_m > 0:
                 noise = rng.normal(0.0, c.laser_noise_m, n_laser)
@@ -344,7 +347,7 @@ class SensorSuite:
             seen: dict[int, int] = {}
             if groups is not None and n_obj:
                 per_obj = groups[:n_obj, :-1]
-                rows = per_obj.any(axis=1).nonzero()[0]
+                rows = _any_rows(per_obj).nonzero()[0]
                 if len(rows):
                     # An object is reported by the first camera that sees it.
                     seen = dict(
@@ -402,17 +405,20 @@ class SensorSuite:
             return vi.far
         if not vi.openings:
             return vi.far[vi.far_always]
-        cols = []
-        for (ax, ay), (bx, by) in vi.openings:
-            ux, uy, wx, wy = ax - x, ay - y, bx - x, by - y
-            if ux * wy - uy * wx < 0:
-                ux, uy, wx, wy = wx, wy, ux, uy
-            # d lies in the cone from u counter-clockwise to w: u x d >= 0, d x w >= 0.
-            cols.append((-uy, ux))
-            cols.append((wy, -wx))
-        normals = np.array(cols).T
+        # Each opening's ends relative to here, ordered so that the cone runs from u
+        # counter-clockwise to w; d lies in it when u x d >= 0 and d x w >= 0.
+        ux, wx, uy, wy = vi.opening_ends - np.array(((x,), (x,), (y,), (y,)))
+        swap = ux * wy - uy * wx < 0
+        ux, wx = np.where(swap, wx, ux), np.where(swap, ux, wx)
+        uy, wy = np.where(swap, wy, uy), np.where(swap, uy, wy)
+        # Rows: per opening the normal of u's side then of w's; used transposed, laid
+        # out as the product has always been computed.
+        cols = np.empty((2 * len(swap), 2))
+        cols[0::2, 0], cols[0::2, 1] = -uy, ux
+        cols[1::2, 0], cols[1::2, 1] = wy, -wx
+        normals = cols.T
         side = self._rel[vi.far] @ normals >= 0.0
-        ok = side.reshape(len(vi.far), -1, 2).all(axis=2).any(axis=1) | vi.far_always
+        ok = np.logical_or.reduce(side[:, 0::2] & side[:, 1::2], axis=1) | vi.far_always
         return vi.far[ok]
 
     def _index(self, view: RoomView) -> _ViewIndex:
@@ -446,30 +452,34 @@ class SensorSuite:
         last = self._odom_true
         self._odom_true = (x, y, th)
         if last is None or not self.noisy_odometry:
-            self._odom_reading = Pose(x, y, wrap_angle(th))
+            self._odom_reading = Pose(x, y, (th + _PI) % TWO_PI - _PI)
             return self._odom_reading
         px, py, pth = last
         dx, dy = x - px, y - py
-        dth = wrap_angle(th - pth)
+        dth = (th - pth + _PI) % TWO_PI - _PI
         dist = math.hypot(dx, dy)
         if dist < 1e-12 and abs(dth) < 1e-12:
             return self._odom_reading
-        c = self.config
         cp, sp = math.cos(pth), math.sin(pth)
         fwd, side = cp * dx + sp * dy, -sp * dx + cp * dy
-        if c.odometer_noise_m > 0 and dist > 0:
-            sd = c.odometer_noise_m * math.sqrt(dist)
-            fwd += float(rng.normal(0.0, sd))
-            side += float(rng.normal(0.0, sd))
-        var_th = c.odometer_noise_rad**2 * dist + c.odometer_turn_noise_rad**2 * abs(dth)
+        # ``rng.normal(0.0, sd)`` is ``0.0 + sd * rng.standard_normal()`` in numpy,
+        # bit for bit and draw for draw; the standard draw skips its argument checks.
+        normal = rng.standard_normal
+        noise_m, noise_rad, turn_rad = self._odom_noise
+        if noise_m > 0 and dist > 0:
+            sd = noise_m * math.sqrt(dist)
+            fwd += 0.0 + sd * normal()
+            side += 0.0 + sd * normal()
+        var_th = noise_rad**2 * dist + turn_rad**2 * abs(dth)
         if var_th > 0:
-            dth += float(rng.normal(0.0, math.sqrt(var_th)))
+            dth += 0.0 + math.sqrt(var_th) * normal()
         r = self._odom_reading
-        cr, sr = math.cos(r.theta), math.sin(r.theta)
+        rt = r.theta
+        cr, sr = math.cos(rt), math.sin(rt)
         self._odom_reading = Pose(
             r.x + cr * fwd - sr * side,
             r.y + sr * fwd + cr * side,
-            wrap_angle(r.theta + dth),
+            (rt + dth + _PI) % TWO_PI - _PI,
         )
         return self._odom_reading
 
@@ -486,9 +496,9 @@ class SensorSuite:
     def _noisy(self, rng: np.random.Generator, bearing: float, rng_m: float) -> tuple[float, float]:
         c = self.config
         if c.bearing_noise_rad > 0:
-            bearing += float(rng.normal(0.0, c.bearing_noise_rad))
+            bearing += 0.0 + c.bearing_noise_rad * rng.standard_normal()
         if c.range_noise_m > 0:
-            rng_m = max(0.0, rng_m + float(rng.normal(0.0, c.range_noise_m)))
+            rng_m = max(0.0, rng_m + (0.0 + c.range_noise_m * rng.standard_normal()))
         return wrap_angle(bearing), rng_m
 
     def _object_detections(
@@ -557,7 +567,7 @@ class SensorSuite:
             if self.noisy_values:
                 b, r = self._noisy(rng, b, r)
                 if c.bearing_noise_rad > 0:
-                    facing += float(rng.normal(0.0, c.bearing_noise_rad))
+                    facing += 0.0 + c.bearing_noise_rad * rng.standard_normal()
             facing = wrap_angle(facing)
             out.append(DoorDetection(did, b, r, facing, door.width, stamp))
         return tuple(out)
@@ -573,7 +583,8 @@ class _ViewIndex:
     points, then every door marker). ``obj_starts``/``door_starts`` start each
     object's (door's) run of consecutive points; ``group_starts`` are both, as rows of
     ``view.targets``. ``openings``: the parts of the room's
-    boundary that no wall covers, as segments widened by a margin; ``far_always``:
+    boundary that no wall covers, as segments widened by a margin (``opening_ends``:
+    their end coordinates as rows ``ax, bx, ay, by``); ``far_always``:
     far points whose object's box reaches into the room (always cast).
     """
 
@@ -591,7 +602,9 @@ class _ViewIndex:
     door_owner: np.ndarray
     group_starts: np.ndarray
     openings: tuple[tuple[tuple[float, float], tuple[float, float]], ...]
-    padded: tuple[float, float, float, float]
+    opening_ends: np.ndarray
+    padded_center: np.ndarray
+    padded_half: np.ndarray
 
     @classmethod
     def build(cls, view: RoomView, geo: StaticGeometry, *, local_only: bool) -> _ViewIndex:
@@ -611,6 +624,7 @@ class _ViewIndex:
         if len(set(owner[obj_starts].tolist())) != len(obj_starts):
             raise ValueError(f"room {view.room!r}: an object's points are not consecutive")
         pad = geo.wall_radius + 1e-6
+        openings = () if local_only else _openings(r, geo)
         return cls(
             view=view,
             n_points=n_points,
@@ -625,13 +639,14 @@ class _ViewIndex:
             door_starts=door_starts,
             door_owner=downer[door_starts],
             group_starts=np.concatenate([obj_starts, n_points + door_starts]).astype(np.int64),
-            openings=() if local_only else _openings(r, geo),
-            padded=(
-                (r.x0 + r.x1) / 2,
-                (r.y0 + r.y1) / 2,
-                (r.x1 - r.x0) / 2 + pad,
-                (r.y1 - r.y0) / 2 + pad,
-            ),
+            openings=openings,
+            # (4, K): each opening's end coordinates ax, bx, ay, by.
+            opening_ends=np.array(
+                [[end[i] for end in ends] for i in (0, 1) for ends in zip(*openings, strict=True)],
+                dtype=float,
+            ).reshape(4, -1),
+            padded_center=np.array(((r.x0 + r.x1) / 2, (r.y0 + r.y1) / 2)),
+            padded_half=np.array(((r.x1 - r.x0) / 2 + pad, (r.y1 - r.y0) / 2 + pad)),
         )
 
 
@@ -685,6 +700,12 @@ def _openings(
             else:
                 out.append(((lo - m, at), (hi + m, at)))
     return tuple(out)
+
+
+#: Row-wise reductions without ``ndarray.min``/``any``/``all``'s Python wrappers.
+_min_rows = functools.partial(np.minimum.reduce, axis=1)
+_any_rows = functools.partial(np.logical_or.reduce, axis=1)
+_all_rows = functools.partial(np.logical_and.reduce, axis=1)
 
 
 def _restamp(detections: tuple | None, stamp: Pose) -> tuple | None:

@@ -335,8 +335,8 @@ class World:
         self._log_v.append(v)
         self._log_w.append(w)
         self._pull(v, w)
-        body = self._body
-        x, y = self._io.position()
+        io = self._io
+        x, y = io.position()
         px, py = self.trajectory[-1]
         self.path_length += math.hypot(x - px, y - py)
         self.trajectory.append((x, y))
@@ -348,7 +348,7 @@ class World:
             return False
         self._next_frame = min((t // p + 1) * p for p in self._periods)
         if not self._odom_live and t % self._p_odom == 0:
-            self._odom = self._sensors.odometer(x, y, body.angle, self.rng)
+            self._odom = self._sensors.odometer(x, y, io.angle(), self.rng)
         lz, ob, do = t % self._p_laser == 0, t % self._p_obj == 0, t % self._p_door == 0
         if lz or ob or do:
             self._read(laser=lz, objects=ob, doors=do)
