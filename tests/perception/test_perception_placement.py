@@ -327,3 +327,43 @@ def test_place_extent_ends_at_the_wall_behind_a_piece_of_furniture():
     segments = [*SIDE_WALLS, ((0.0, 7.0), (3.0, 7.0)), ((1.0, 6.4), (2.2, 6.4))]
     for xs in ((0.3, 0.6, 0.9), (1.5, 2.5)):
         assert _extent_of(segments, xs).box[3] == pytest.approx(7.0)
+
+
+def _scanned_extent(scans, doors) -> PlaceExtent:
+    ext = PlaceExtent()
+    for pose, ranges, angles in scans:
+        ext.add_scan(pose, ranges, angles, 8.0)
+    ext.set_doors(doors)
+    return ext
+
+
+def test_place_extent_box_is_kept_until_its_evidence_changes(monkeypatch):
+    import wrra.perception.placement as placement
+
+    rng = np.random.default_rng(7)
+    angles = np.linspace(-math.pi, math.pi, 45, endpoint=False)
+    scans = [
+        (Pose(float(x), float(y), float(th)), rng.uniform(0.5, 4.0, 45), angles)
+        for x, y, th in rng.uniform((1.0, 1.0, -3.0), (3.0, 3.0, 3.0), (3, 3))
+    ]
+    door = DoorLandmark("d1", (4.0, 2.0), (math.pi,), 0.9, 0.0)
+    moved = DoorLandmark("d1", (4.0, 2.3), (math.pi,), 0.9, 0.0)
+    # Computed from scratch, each from a new extent.
+    growing = [_scanned_extent(scans[: k + 1], ()).box for k in range(len(scans))]
+    with_door = _scanned_extent(scans, [door]).box
+    with_moved = _scanned_extent(scans, [moved]).box
+    computed = []
+    walls_box = placement._walls_box
+    monkeypatch.setattr(placement, "_walls_box", lambda *a: computed.append(1) or walls_box(*a))
+    ext = PlaceExtent()
+    for k, (pose, ranges, a) in enumerate(scans):
+        ext.add_scan(pose, ranges, a, 8.0)
+        assert ext.box == ext.box == growing[k]
+    assert len(computed) == len(scans)  # once per new scan, however often it is read
+    for _ in range(3):
+        ext.set_doors([door])
+        assert ext.box == with_door
+    assert len(computed) == len(scans) + 1  # the same doors again keep the box
+    ext.set_doors([moved])  # a door's estimate moved: computed again
+    assert ext.box == with_moved
+    assert len(computed) == len(scans) + 2

@@ -237,44 +237,42 @@ def _walls_box(pts: np.ndarray, origins: np.ndarray) -> tuple[float, float, floa
     The box always holds the scan origins.
     """
     mid = np.median(origins, axis=0)
+    rel, orel = pts - mid, origins - mid
+    # Each side's distances from the middle (points and their scan origins) and
+    # which points lie on its side, for both passes.
+    sides = {}
+    for axis in (0, 1):
+        for sign in (-1.0, 1.0):
+            d = sign * rel[:, axis]
+            sides[axis, sign] = (d, d >= 0, sign * orel[:, axis])
     # Pass 1: the points on each axis' outermost walls, side by side.
     on_wall = np.zeros((2, len(pts)), dtype=bool)
-    for axis in (0, 1):
-        for sign in (-1.0, 1.0):
-            d = sign * (pts[:, axis] - mid[axis])
-            side = np.flatnonzero(d >= 0)
-            wall = _outer_wall(d[side])
-            if wall is not None:
-                on_wall[axis, side[wall]] = True
+    for (axis, _sign), (d, on_side, _od) in sides.items():
+        side = np.flatnonzero(on_side)
+        wall = _outer_wall(d[side])
+        if wall is not None:
+            on_wall[axis, side[wall]] = True
     # Pass 2: each side's wall among the points not on the walls along its axis.
     bounds = {}
-    for axis in (0, 1):
+    for (axis, sign), (d, side, od) in sides.items():
         along = on_wall[1 - axis]
-        for sign in (-1.0, 1.0):
-            d = sign * (pts[:, axis] - mid[axis])
-            side = d >= 0
-            pick = side & ~along
-            ends = d[pick]
-            wall = _end_wall(
-                ends,
-                pts[pick, 1 - axis],
-                sign * (origins[pick, axis] - mid[axis]),
-                origins[pick, 1 - axis],
-            )
-            if wall is not None:
-                edge = float(ends[wall].max())
-            elif (side & along).any():
-                edge = float(d[side & along].max())
-            elif side.sum() >= _PROFILE_POINTS:
-                rest = d[side]
-                bins = np.floor(rest / WALL_BIN_M).astype(int)
-                edge = float(rest[bins <= _contiguous_end(np.bincount(bins))].max())
-            elif side.any():
-                edge = float(d[side].max())  # too few points for a profile
-            else:
-                edge = 0.0
-            edge = max(edge, float((sign * (origins[:, axis] - mid[axis])).max()))
-            bounds[axis, sign] = float(mid[axis] + sign * edge)
+        pick = side & ~along
+        ends = d[pick]
+        wall = _end_wall(ends, pts[pick, 1 - axis], od[pick], origins[pick, 1 - axis])
+        if wall is not None:
+            edge = float(ends[wall].max())
+        elif (side & along).any():
+            edge = float(d[side & along].max())
+        elif side.sum() >= _PROFILE_POINTS:
+            rest = d[side]
+            bins = np.floor(rest / WALL_BIN_M).astype(int)
+            edge = float(rest[bins <= _contiguous_end(np.bincount(bins))].max())
+        elif side.any():
+            edge = float(d[side].max())  # too few points for a profile
+        else:
+            edge = 0.0
+        edge = max(edge, float(od.max()))
+        bounds[axis, sign] = float(mid[axis] + sign * edge)
     return (bounds[0, -1.0], bounds[1, -1.0], bounds[0, 1.0], bounds[1, 1.0])
 
 

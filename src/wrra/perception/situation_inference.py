@@ -572,7 +572,8 @@ class SituationInference:
         point = detection_point(pose, detection.bearing, detection.range)
         origin = (pose.x, pose.y)
         self._sightings.setdefault((detection.object_id, place), (origin, point, detection))
-        where = classify(origin, point, self._door_marks(place))
+        marks = self._door_marks(place)
+        where = classify(origin, point, marks)
         if where is not None and where != "here":
             beyond = m.beyond(where, place)
             if beyond is None:
@@ -588,7 +589,7 @@ class SituationInference:
                 self._unplaced.add(detection.object_id)
             return
         extent = self._extent(place)
-        extent.set_doors(self._door_marks(place))
+        extent.set_doors(marks)
         if where is None or not extent.contains(point):
             # Beyond a wall of this place, seen through a door not known yet:
             # better unplaced than misplaced.
