@@ -283,7 +283,7 @@ class World:
         """The door marker the robot stands in front of and faces, if any."""
         c = self.config
         x, y = self._body.position
-        th = self._body.angle
+        th = self._io.angle()
         best, best_d = None, math.inf
         for did in self._geo.room_doors.get(self._room, ()):
             dg = self._geo.doors[did]
@@ -386,7 +386,7 @@ class World:
 
     def _read(self, *, laser: bool, objects: bool, doors: bool) -> None:
         x, y = self.trajectory[-1]
-        th = self._body.angle
+        th = self._io.angle()
         frame = self._sensors.read(
             self._geo.view(self._room),
             x,
