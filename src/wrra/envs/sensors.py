@@ -405,18 +405,15 @@ class SensorSuite:
             return vi.far
         if not vi.openings:
             return vi.far[vi.far_always]
-        # Each opening's ends relative to here, ordered so that the cone runs from u
-        # counter-clockwise to w; d lies in it when u x d >= 0 and d x w >= 0.
-        ux, wx, uy, wy = vi.opening_ends - np.array(((x,), (x,), (y,), (y,)))
-        swap = ux * wy - uy * wx < 0
-        ux, wx = np.where(swap, wx, ux), np.where(swap, ux, wx)
-        uy, wy = np.where(swap, wy, uy), np.where(swap, uy, wy)
-        # Rows: per opening the normal of u's side then of w's; used transposed, laid
-        # out as the product has always been computed.
-        cols = np.empty((2 * len(swap), 2))
-        cols[0::2, 0], cols[0::2, 1] = -uy, ux
-        cols[1::2, 0], cols[1::2, 1] = wy, -wx
-        normals = cols.T
+        cols = []
+        for (ax, ay), (bx, by) in vi.openings:
+            ux, uy, wx, wy = ax - x, ay - y, bx - x, by - y
+            if ux * wy - uy * wx < 0:
+                ux, uy, wx, wy = wx, wy, ux, uy
+            # d lies in the cone from u counter-clockwise to w: u x d >= 0, d x w >= 0.
+            cols.append((-uy, ux))
+            cols.append((wy, -wx))
+        normals = np.array(cols).T
         side = self._rel[vi.far] @ normals >= 0.0
         ok = np.logical_or.reduce(side[:, 0::2] & side[:, 1::2], axis=1) | vi.far_always
         return vi.far[ok]
@@ -583,8 +580,7 @@ class _ViewIndex:
     points, then every door marker). ``obj_starts``/``door_starts`` start each
     object's (door's) run of consecutive points; ``group_starts`` are both, as rows of
     ``view.targets``. ``openings``: the parts of the room's
-    boundary that no wall covers, as segments widened by a margin (``opening_ends``:
-    their end coordinates as rows ``ax, bx, ay, by``); ``far_always``:
+    boundary that no wall covers, as segments widened by a margin; ``far_always``:
     far points whose object's box reaches into the room (always cast).
     """
 
@@ -602,7 +598,6 @@ class _ViewIndex:
     door_owner: np.ndarray
     group_starts: np.ndarray
     openings: tuple[tuple[tuple[float, float], tuple[float, float]], ...]
-    opening_ends: np.ndarray
     padded_center: np.ndarray
     padded_half: np.ndarray
 
@@ -640,11 +635,6 @@ class _ViewIndex:
             door_owner=downer[door_starts],
             group_starts=np.concatenate([obj_starts, n_points + door_starts]).astype(np.int64),
             openings=openings,
-            # (4, K): each opening's end coordinates ax, bx, ay, by.
-            opening_ends=np.array(
-                [[end[i] for end in ends] for i in (0, 1) for ends in zip(*openings, strict=True)],
-                dtype=float,
-            ).reshape(4, -1),
             padded_center=np.array(((r.x0 + r.x1) / 2, (r.y0 + r.y1) / 2)),
             padded_half=np.array(((r.x1 - r.x0) / 2 + pad, (r.y1 - r.y0) / 2 + pad)),
         )
