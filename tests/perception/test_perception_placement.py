@@ -367,3 +367,19 @@ def test_place_extent_box_is_kept_until_its_evidence_changes(monkeypatch):
     ext.set_doors([moved])  # a door's estimate moved: computed again
     assert ext.box == with_moved
     assert len(computed) == len(scans) + 2
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.lists(
+        st.floats(allow_nan=False, allow_infinity=False, width=64, min_value=-1e6, max_value=1e6)
+        | st.sampled_from([0.0, -0.0, 1.5, 2.0]),
+        min_size=1,
+        max_size=120,
+    )
+)
+def test_the_extent_median_is_numpys_bit_for_bit(values):
+    from wrra.perception.placement import _median
+
+    a = np.array(values)
+    assert np.float64(_median(a)).tobytes() == np.float64(np.median(a)).tobytes()

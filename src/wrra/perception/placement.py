@@ -156,12 +156,25 @@ def crosses_mask(
     return ok & (lateral <= half + GAP_TOLERANCE_M)
 
 
+def _median(a: np.ndarray) -> float:
+    """``numpy.median`` of a 1-D array, the same value by the same arithmetic (the
+    middle order statistics from one partition, their mean as numpy takes it) without
+    its generic machinery, which costs more than the partition at these sizes."""
+    n = len(a)
+    k = n // 2
+    middle = [k - 1, k] if n % 2 == 0 else [k]
+    part = np.partition(a, [*middle, -1])
+    if np.isnan(part[-1]):  # numpy's median of anything holding a NaN
+        return float("nan")
+    return np.add.reduce(part[middle[0] : k + 1]) / len(middle)
+
+
 def _wall_bins(d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The bin of each of one side's points (``d``: their distances from the middle)
     and the bins, nearest first, that hold enough of them to be a wall: at least
     ``WALL_SHARE`` of the side's points, and at least 4."""
     bins = np.floor(d / WALL_BIN_M).astype(int)
-    need = max(4, int(np.ceil(WALL_SHARE * len(d))))
+    need = max(4, math.ceil(WALL_SHARE * len(d)))
     return bins, np.flatnonzero(np.bincount(bins) >= need)
 
 
@@ -188,7 +201,7 @@ def _seen_through(
     piece of furniture makes no gap). ``d`` / ``lat``: the side's points across and
     along the side, ``od`` / ``olat``: their scan origins'.
     """
-    line = float(np.median(d[inner]))
+    line = float(_median(d[inner]))
     lats = np.sort(lat[inner])
     o_d, o_lat, p_d, p_lat = od[outer], olat[outer], d[outer], lat[outer]
     ahead = (o_d < line) & (p_d > line)
@@ -236,7 +249,7 @@ def _walls_box(pts: np.ndarray, origins: np.ndarray) -> tuple[float, float, floa
     contiguous (``GAP_RUN_M``; at its farthest point when it has only a handful).
     The box always holds the scan origins.
     """
-    mid = np.median(origins, axis=0)
+    mid = np.array([_median(origins[:, 0]), _median(origins[:, 1])])
     rel, orel = pts - mid, origins - mid
     # Each side's distances from the middle (points and their scan origins) and
     # which points lie on its side, for both passes.
