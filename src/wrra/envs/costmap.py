@@ -166,12 +166,9 @@ class LocalMap:
         points = np.asarray(points, dtype=float)
         keys = np.floor(points / CELL_M).astype(np.int64) @ _KEY_WEIGHTS + _KEY_BASE
         # One point per obstacle cell keeps the clearance checks short.
-        cells = self._cells
-        keep = []
-        for k, key in enumerate(keys.tolist()):
-            if key not in cells:
-                cells.add(key)
-                keep.append(k)
+        cells, add = self._cells, self._cells.add
+        # The first point of each cell not marked yet (``add`` returns None).
+        keep = [k for k, key in enumerate(keys.tolist()) if key not in cells and not add(key)]
         if keep:
             self._hits.append(points[keep])
             self._version += 1
