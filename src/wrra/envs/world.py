@@ -134,10 +134,11 @@ class World:
         )
         self._odom_at = -1
         t = getattr(self, "total_ticks", 0)
-        self._periods = (self._p_laser, self._p_obj, self._p_door) + (
-            () if self._odom_live else (self._p_odom,)
-        )
+        # The cameras' and the laser's periods; the odometer is read on its own (it
+        # may be due every tick, a frame every few).
+        self._periods = (self._p_laser, self._p_obj, self._p_door)
         self._next_frame = min((t // p + 1) * p for p in self._periods)
+        self._next_odom = math.inf if self._odom_live else (t // self._p_odom + 1) * self._p_odom
         self._space, self._body, self._control = self._build_space()
         self._step = physics_step(self._space, self._h)
         self._io = _BodyIO(self._body, self._control)
@@ -344,11 +345,12 @@ class World:
         x0, y0, x1, y1 = self._room_box
         if not (x0 <= x <= x1 and y0 <= y <= y1):
             self._moved_room(x, y)
+        if t >= self._next_odom:
+            self._next_odom = t + self._p_odom
+            self._odom = self._sensors.odometer(x, y, io.angle(), self.rng)
         if t < self._next_frame:
             return False
         self._next_frame = min((t // p + 1) * p for p in self._periods)
-        if not self._odom_live and t % self._p_odom == 0:
-            self._odom = self._sensors.odometer(x, y, io.angle(), self.rng)
         lz, ob, do = t % self._p_laser == 0, t % self._p_obj == 0, t % self._p_door == 0
         if lz or ob or do:
             self._read(laser=lz, objects=ob, doors=do)
@@ -447,7 +449,7 @@ _DERIVED = frozenset(
     {"_geo", "_sensors", "_body", "_control", "_window", "_p_obj", "_p_door", "_p_laser"}
     | {"_p_odom", "_h", "_dv", "_dw", "_vmax", "_wmax", "_next_frame", "_room_box", "_space"}
     | {"_substeps", "_io", "_aim_v", "_aim_w", "_turned", "_odom_live", "_odom_at"}
-    | {"_periods", "_step"}
+    | {"_periods", "_step", "_next_odom"}
 )
 
 
