@@ -608,10 +608,9 @@ class _ViewIndex:
         local = np.flatnonzero(is_local)
         far = np.flatnonzero(~is_local)
         r = view.rect
-        far_always = np.array(
-            [_box_meets_rect(geo.objects[int(k)], r) for k in view.point_owner[far]],
-            dtype=bool,
-        )
+        owners = view.point_owner[far].tolist()
+        meets = {k: _box_meets_rect(geo.objects[k], r) for k in set(owners)}  # per object
+        far_always = np.array([meets[k] for k in owners], dtype=bool)
         owner = view.point_owner
         obj_starts = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]]) if n_points else owner
         downer = view.door_point_owner
