@@ -121,6 +121,45 @@ def test_resume_reuses_every_finished_run(tiny_run: Path, tmp_path: Path):
         )
 
 
+def test_reuse_from_another_folder_runs_only_what_the_new_setting_changes(
+    tiny_run: Path, tmp_path: Path
+):
+    # K = 2 after K = 1: only the SB3 *-transfer runs depend on the multiplier.
+    protocol = replace(TransferProtocol(**TINY), sb3_source_multiplier=2.0)
+    out = tmp_path / "k2"
+    donor = {p: p.read_bytes() for p in sorted(tiny_run.rglob("*")) if p.is_file()}
+    report = run_transfer_benchmark(
+        protocol, out, backend="serial", progress=False, reuse_from=tiny_run
+    )
+    assert not report.failed
+    fresh = {
+        p.name
+        for p in (out / "runs").glob("*.json")
+        if p.read_bytes() != (tiny_run / "runs" / p.name).read_bytes()
+    }
+    expected = {
+        f"{phase}-{m}-seed0-house{house}.json"
+        for m in SB3_TRANSFER_METHODS
+        for phase, house in (("source", -1), ("target", 0))
+    }
+    assert fresh == expected
+    assert report.reused == len(list((tiny_run / "runs").glob("*.json"))) - len(expected)
+    # The reused two-level source left its policy for a later resume in the new folder.
+    assert (out / "policies" / "seed-0" / "policy.json").read_bytes() == (
+        tiny_run / "policies" / "seed-0" / "policy.json"
+    ).read_bytes()
+    runs = _runs(read_rows(out / "results.csv"))
+    budget = sum(r.behaviors for r in runs[("two-level-transfer", "source")])
+    for method in SB3_TRANSFER_METHODS:
+        assert sum(r.behaviors for r in runs[(method, "source")]) == 2 * budget, method
+    # The donor folder is only read.
+    assert {p: p.read_bytes() for p in sorted(tiny_run.rglob("*")) if p.is_file()} == donor
+    with pytest.raises(ConfigError, match="no runs/ folder"):
+        run_transfer_benchmark(protocol, tmp_path / "x", backend="serial", reuse_from=tmp_path)
+    with pytest.raises(ConfigError, match="output folder"):
+        run_transfer_benchmark(protocol, out, backend="serial", reuse_from=out)
+
+
 def test_per_run_files_hold_their_settings(tiny_run: Path):
     settings, rows = read_results_json(tiny_run / "runs" / "source-dqn-transfer-seed0-house-1.json")
     assert settings["run"] == "source-dqn-transfer-seed0-house-1"

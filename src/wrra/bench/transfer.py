@@ -46,9 +46,9 @@ from wrra.bench.runner import TaskResult, collect_rows, failures, run_tasks
 from wrra.bench.schema import EpisodeRow, ResultsFormatError
 from wrra.bench.summary import MethodSummary, summarize, write_summary_md
 from wrra.errors import ConfigError
-from wrra.files import atomic_write_text
+from wrra.files import atomic_write_bytes, atomic_write_text
 
-__all__ = ["TransferReport", "run_transfer_benchmark"]
+__all__ = ["TransferReport", "run_inputs", "run_transfer_benchmark"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -95,29 +95,36 @@ def _save_run(out: Path, result: TaskResult) -> None:
     atomic_write_text(_run_path(out, task), json_text(result.rows, settings))
 
 
-def _reuse(out: Path, task: RunTask) -> TaskResult | None:
-    """The finished run of ``task`` saved in ``out``, if it is the same run."""
-    path = _run_path(out, task)
+def run_inputs(task: RunTask) -> dict[str, Any]:
+    """The settings a run depends on: its protocol without the method list (runs are
+    independent) and, except for an SB3 ``*-transfer`` method, without the SB3 source
+    multiplier (no other method reads it)."""
+    inputs = _plain(task.protocol.to_dict())
+    del inputs["methods"]
+    if task.method not in SB3_TRANSFER_METHODS:
+        del inputs["sb3_source_multiplier"]
+    return inputs
+
+
+def _saved_inputs(settings: Mapping[str, Any], task: RunTask) -> dict[str, Any]:
+    saved = dict(settings.get("protocol") or {})
+    saved.pop("methods", None)
+    if task.method not in SB3_TRANSFER_METHODS:
+        saved.pop("sb3_source_multiplier", None)
+    return saved
+
+
+def _read_run(folder: Path, task: RunTask) -> tuple[dict[str, Any], list[EpisodeRow]] | None:
+    path = _run_path(folder, task)
     if not path.exists():
         return None
     try:
-        settings, rows = read_results_json(path)
+        return read_results_json(path)
     except ResultsFormatError:
         return None  # unreadable: run it again
-    if settings.get("protocol") != _plain(task.protocol.to_dict()):
-        changed = sorted(
-            k
-            for k, v in _plain(task.protocol.to_dict()).items()
-            if settings.get("protocol", {}).get(k) != v
-        )
-        raise ConfigError(
-            f"resume: {path} was made with other settings ({', '.join(changed)} differ); "
-            "use another folder, or run without resume to start afresh"
-        )
-    if settings.get("budget") != task.budget:
-        return None
-    if task.phase == "source" and not all(p.exists() for p in source_outputs(task)):
-        return None
+
+
+def _as_result(task: RunTask, settings: Mapping[str, Any], rows: list[EpisodeRow]) -> TaskResult:
     return TaskResult(
         task,
         tuple(rows),
@@ -126,16 +133,66 @@ def _reuse(out: Path, task: RunTask) -> TaskResult | None:
     )
 
 
+def _reuse(out: Path, task: RunTask) -> TaskResult | None:
+    """The finished run of ``task`` saved in ``out``, if it is the same run."""
+    found = _read_run(out, task)
+    if found is None:
+        return None
+    settings, rows = found
+    inputs, saved = run_inputs(task), _saved_inputs(settings, task)
+    if saved != inputs:
+        changed = sorted(k for k in inputs.keys() | saved.keys() if saved.get(k) != inputs.get(k))
+        raise ConfigError(
+            f"resume: {_run_path(out, task)} was made with other settings "
+            f"({', '.join(changed)} differ); use another folder, or run without resume "
+            "to start afresh"
+        )
+    if settings.get("budget") != task.budget:
+        return None
+    if task.phase == "source" and not all(p.exists() for p in source_outputs(task)):
+        return None
+    return _as_result(task, settings, rows)
+
+
+def _copy_from(folder: Path, out: Path, task: RunTask) -> TaskResult | None:
+    """The finished run of ``task`` in another benchmark's ``folder``, copied into
+    ``out`` (with a source run's outputs), if it has the same inputs and budget."""
+    found = _read_run(folder, task)
+    if found is None:
+        return None
+    settings, rows = found
+    if _saved_inputs(settings, task) != run_inputs(task) or settings.get("budget") != task.budget:
+        return None
+    copies = []
+    if task.phase == "source":
+        mine = source_outputs(task)
+        theirs = source_outputs(replace(task, policy_dir=str(folder / "policies")))
+        if not all(p.exists() for p in theirs):
+            return None
+        copies = list(zip(theirs, mine, strict=True))
+    for src, dst in copies:
+        dst.parent.mkdir(parents=True, exist_ok=True)
+        atomic_write_bytes(dst, src.read_bytes())
+    atomic_write_bytes(_run_path(out, task), _run_path(folder, task).read_bytes())
+    return _as_result(task, settings, rows)
+
+
 def _run_round(
-    tasks: Sequence[RunTask], out: Path, resume: bool, reused: list[TaskResult], **kw: Any
+    tasks: Sequence[RunTask],
+    out: Path,
+    resume: bool,
+    reused: list[TaskResult],
+    reuse_from: Path | None = None,
+    **kw: Any,
 ) -> list[TaskResult]:
     done = {}
-    if resume:
-        for i, task in enumerate(tasks):
-            old = _reuse(out, task)
-            if old is not None:
-                done[i] = old
-                reused.append(old)
+    for i, task in enumerate(tasks):
+        old = _reuse(out, task) if resume else None
+        if old is None and reuse_from is not None:
+            old = _copy_from(reuse_from, out, task)
+        if old is not None:
+            done[i] = old
+            reused.append(old)
     todo = [t for i, t in enumerate(tasks) if i not in done]
     fresh = iter(run_tasks(run_task, todo, on_result=lambda r: _save_run(out, r), **kw))
     return [done[i] if i in done else next(fresh) for i in range(len(tasks))]
@@ -269,22 +326,40 @@ def run_transfer_benchmark(
     address: str | None = None,
     resume: bool = False,
     retries: int = 2,
+    reuse_from: str | Path | None = None,
 ) -> TransferReport:
     """Run ``protocol`` and write its result files into ``out_dir``.
 
-    With ``resume`` the runs already saved in ``out_dir/runs`` by the same protocol
-    are reused; without it they are replaced.
+    With ``resume`` the runs already saved in ``out_dir/runs`` with the same inputs
+    (:func:`run_inputs`) are reused; without it they are replaced. With
+    ``reuse_from`` (another benchmark's folder, only read) every run there with the
+    same inputs and budget is copied into ``out_dir`` instead of run again: a K = 10
+    benchmark after a K = 1 one re-runs only the SB3 ``*-transfer`` methods.
 
     Raises:
-        ConfigError: ``resume`` and the saved runs were made with other settings.
+        ConfigError: ``resume`` and the saved runs were made with other settings, or
+            ``reuse_from`` is ``out_dir`` or not a benchmark folder.
     """
     start = time.perf_counter()
     out = Path(out_dir)
+    donor = None if reuse_from is None else Path(reuse_from)
+    if donor is not None:
+        if not (donor / "runs").is_dir():
+            raise ConfigError(f"reuse_from: {donor} holds no runs/ folder of a benchmark")
+        if donor.resolve() == out.resolve():
+            raise ConfigError(f"reuse_from: {donor} is the output folder; use resume instead")
     (out / "runs").mkdir(parents=True, exist_ok=True)
     if not resume:
         for old in (out / "runs").glob("*.json"):
             old.unlink()
-    kw = dict(jobs=jobs, backend=backend, progress=progress, address=address, retries=retries)
+    kw = dict(
+        jobs=jobs,
+        backend=backend,
+        progress=progress,
+        address=address,
+        retries=retries,
+        reuse_from=donor,
+    )
     policies = out / "policies"
     reused: list[TaskResult] = []
     results = _run_round(make_rounds(protocol, policies, 0), out, resume, reused, **kw)

@@ -123,12 +123,18 @@ def protocol_from_args(args: argparse.Namespace, base: TransferProtocol) -> Tran
 
 
 def add_run_arguments(parser: argparse.ArgumentParser) -> None:
-    """Where and how the runs go: --out, --resume, --jobs, --backend."""
+    """Where and how the runs go: --out, --resume, --reuse-from, --jobs, --backend."""
     parser.add_argument("--out", required=True, metavar="DIR", help="folder for the result files")
     parser.add_argument(
         "--resume",
         action="store_true",
         help="reuse the runs already finished in --out (same settings), run the rest",
+    )
+    parser.add_argument(
+        "--reuse-from",
+        metavar="DIR",
+        help="copy the runs of another benchmark folder that have the same inputs "
+        "instead of running them (e.g. a K = 1 run for a K = 10 one)",
     )
     parser.add_argument("--jobs", type=positive_int, default=2, help="parallel runs (2)")
     parser.add_argument("--backend", choices=BACKENDS, default="processes")
@@ -220,6 +226,7 @@ def run_and_report(protocol: TransferProtocol, args: argparse.Namespace) -> int:
             progress=not args.no_progress,
             address=getattr(args, "address", None),
             resume=args.resume,
+            reuse_from=getattr(args, "reuse_from", None),
         )
     except ConfigError as exc:
         raise CommandError(str(exc)) from exc
