@@ -9,6 +9,7 @@ import math
 from wrra.envs.dimensions import MIN_DOOR_WIDTH
 from wrra.envs.hlc import Controller
 from wrra.envs.layout import Door, HouseLayout, HouseObject, Rect, Room, Start
+from wrra.envs.llc import Motion, drive
 from wrra.envs.world import World
 
 
@@ -101,3 +102,25 @@ def test_exploring_past_a_tight_spot_never_leaves_the_place():
     inside = [world.layout.room_at(x, y) for x, y in world.trajectory[crossed:]]
     assert {r.id for r in inside if r is not None} == {"bed"}
     assert {o.object_id for o in result.objects_seen} == {"desk1", "bed1"}
+
+
+def test_a_drive_along_a_wall_the_disc_touches_is_not_stopped_by_it():
+    """After a contact the disc touches the side wall of a 1 m wide room; the beams
+    just ahead of its side see the wall a sliver inside its width. A drive that
+    veers away from the wall must not take that wall for an obstacle ahead."""
+    inner = 0.05  # half the wall's thickness
+    radius = World(narrow_house()).config.robot_radius_m
+    layout = HouseLayout(
+        "wall-hug",
+        (Room("a", "Hallway", Rect(0, 2, 1, 9)), Room("b", "Kitchen", Rect(0, 0, 3, 2))),
+        (Door("d1", ("a", "b"), (0.5, 2.0), MIN_DOOR_WIDTH),),
+        (),
+        Start("a", (inner + radius, 6.0, -math.pi / 2 + 0.05)),
+        "Kitchen",
+    )
+    world = World(layout)
+    robot = Controller(world)
+    m = Motion(world, robot.pose, robot.place, 2000)
+    assert drive(m, ((0.36, 4.0),)) == "arrived"
+    assert world.pose.y < 4.0 + world.config.goal_tolerance_m
+

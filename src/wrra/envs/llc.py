@@ -35,11 +35,14 @@ _TURN_IN_PLACE_RAD = 0.6
 _STEER_GAIN = 3.0
 #: Progress (metres) that resets a drive's stall counter.
 _PROGRESS_M = 0.02
-#: Clearance (metres) beside the disc that the laser guard keeps: the planner may pass
-#: a gap at the robot's radius plus a sliver (a door or a gap beside furniture at the
-#: narrowest width the robot can use), so the guard watches little more than the
-#: disc's own width.
-GUARD_CLEARANCE_M = 0.01
+#: The laser guard ignores a hit that the disc driving straight would only graze, by
+#: at most this much (metres): a wall the disc already touches at its side (after a
+#: contact, in a 1 m wide room) lies a sliver inside its width for the beams just
+#: ahead of the side, and counting those would stop every drive along it, even one
+#: that veers away. The planner passes gaps at the robot's radius plus a sliver (a
+#: door or a gap beside furniture at the narrowest width the robot can use), so the
+#: guard watches the disc's own width, less this graze.
+GUARD_GRAZE_M = 0.01
 #: Speed (m/s) when backing off.
 _BACK_OFF_SPEED = 0.2
 
@@ -85,8 +88,8 @@ class Motion:
         self._fwd_sin = np.sin(angles[forward])
         self._forward = np.flatnonzero(forward)
         #: Half width (metres) of the corridor ahead in which the laser guard stops
-        #: for obstacles: the disc and a sliver.
-        self.corridor = c.robot_radius_m + min(c.clearance_m, GUARD_CLEARANCE_M)
+        #: for obstacles: the disc, less what it would only graze.
+        self.corridor = c.robot_radius_m - GUARD_GRAZE_M
         self._scans = -1
         self.front_free = c.laser_range_m
         self._front_free_at = 0.0
