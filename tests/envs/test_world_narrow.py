@@ -124,3 +124,37 @@ def test_a_drive_along_a_wall_the_disc_touches_is_not_stopped_by_it():
     assert drive(m, ((0.36, 4.0),)) == "arrived"
     assert world.pose.y < 4.0 + world.config.goal_tolerance_m
 
+
+def test_passing_into_a_one_metre_hallway_stops_before_the_door_across_it():
+    """The hallway h = [0,4]x[4,5] has doors d1 (from s, below) and d2 (to n, above)
+    face to face. The laser measures h's depth through d2's gap, so only the door
+    camera shows where h ends: goToNextPlace stops mid-hallway, not in d2's gap."""
+    layout = HouseLayout(
+        "opposite-doors",
+        (
+            Room("s", "BathRoom", Rect(0, 0, 2, 4)),
+            Room("h", "Hallway", Rect(0, 4, 4, 5)),
+            Room("n", "BedRoom", Rect(0, 5, 2, 9)),
+        ),
+        (
+            Door("d1", ("s", "h"), (1.0, 4.0), MIN_DOOR_WIDTH),
+            Door("d2", ("h", "n"), (1.0, 5.0), MIN_DOOR_WIDTH),
+        ),
+        (
+            HouseObject("sink1", "Sink", "s", (0.4, 0.3, 0.0), (0.6, 0.45)),
+            HouseObject("rack1", "ShoeRack", "h", (3.5, 4.26, 0.0), (0.8, 0.35)),
+            HouseObject("bed1", "Bed", "n", (1.0, 8.42, 0.0), (1.8, 1.0)),
+        ),
+        Start("s", (1.0, 2.0, math.pi / 2)),
+        "BedRoom",
+    ).validate()
+    world = World(layout)
+    robot = Controller(world)
+    assert robot.find_door().succeeded
+    assert robot.go_to_door("d1").succeeded
+    passed = robot.pass_door("d1")
+    assert passed.succeeded, passed.message
+    assert world.current_room() == "h"
+    assert abs(world.pose.y - 4.5) < 0.1  # the hallway's middle
+    assert robot.explore().succeeded
+    assert world.current_room() == "h"

@@ -49,7 +49,16 @@ from collections.abc import Callable
 import numpy as np
 
 from wrra.envs.costmap import LETHAL_MARGIN_M, LocalMap
-from wrra.envs.llc import Motion, Timeout, back_off, brake, drive, full_turn, turn_to
+from wrra.envs.llc import (
+    WAYPOINT_M,
+    Motion,
+    Timeout,
+    back_off,
+    brake,
+    drive,
+    full_turn,
+    turn_to,
+)
 from wrra.envs.robot import OdometerPose, PoseSource, Robot
 from wrra.perception.detections import BehaviorResult, Outcome, Pose
 
@@ -325,18 +334,33 @@ class Controller:
                     self._door_widths.update(m.door_widths)
                     self._bar(new_place, door_id, (cx, cy), (nx, ny))
 
+            def shallower() -> bool:
+                return 0.5 * self._door_ahead(new_place, door_id, (cx, cy), (nx, ny)) < (
+                    depth - WAYPOINT_M
+                )
+
             m.on_tick = watch
             turn_to(m, heading)
-            for attempt in range(c.recovery_attempts + 1):
+            attempt = 0
+            while True:
                 # Through the door's centre, on its axis.
                 way = ((cx, cy), target) if side() > 0.2 else (target,)
-                if drive(m, way) == "arrived":
+                status = drive(m, way, shallower)
+                if status == "arrived":
                     break
+                if status == "stopped":
+                    # A door of the next place lies across the way, closer than the
+                    # laser showed (its gap let the beams through): the place ends
+                    # at that door's wall, so stop in the middle before it.
+                    depth = 0.5 * self._door_ahead(new_place, door_id, (cx, cy), (nx, ny))
+                    target = (cx - nx * depth, cy - ny * depth)
+                    continue
                 if attempt == c.recovery_attempts:
                     raise _Failed("blocked", f"could not get through door {door_id!r}")
                 m.recoveries.append("back_off")
                 back_off(m, c.recovery_back_off_m)
                 m.recoveries.append("replan")
+                attempt += 1
             turn_to(m, heading)
             brake(m)
             m.on_tick = None
@@ -499,6 +523,24 @@ class Controller:
         c = self.robot.config
         far = self.place.depth(centre, normal, c.robot_radius_m, _JAMB_M)
         return min(depth, 0.5 * far)
+
+    def _door_ahead(self, place: LocalMap, passed: str, centre: Point, normal: Point) -> float:
+        """Metres from the ``passed`` door's ``centre`` along ``-normal`` (into the
+        next place) to the nearest door of ``place`` whose gap lies across the disc's
+        way: a door in the opposite wall, which the laser measuring the place's
+        depth sees through. Infinite when there is none."""
+        far = math.inf
+        radius = self.robot.config.robot_radius_m
+        for door_id, est in place.doors.items():
+            if door_id == passed:
+                continue
+            rx, ry = est.x - centre[0], est.y - centre[1]
+            along = -(rx * normal[0] + ry * normal[1])
+            across = abs(rx * normal[1] - ry * normal[0])
+            half = self._door_widths.get(door_id, _BAR_WIDTH_M) / 2
+            if along > _JAMB_M and across < half + radius:
+                far = min(far, along)
+        return far
 
     def _look_around(self, m: Motion, stop: Callable[[], bool] | None = None) -> bool:
         """Turn once around here; True when ``stop()`` fired."""
