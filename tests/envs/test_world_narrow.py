@@ -6,8 +6,10 @@ from __future__ import annotations
 
 import math
 
+from wrra.baselines.agents import OracleAgent
 from wrra.envs.dimensions import MIN_DOOR_WIDTH
 from wrra.envs.hlc import Controller
+from wrra.envs.house_env import HouseEnv
 from wrra.envs.layout import Door, HouseLayout, HouseObject, Rect, Room, Start
 from wrra.envs.llc import Motion, drive
 from wrra.envs.world import World
@@ -158,3 +160,31 @@ def test_passing_into_a_one_metre_hallway_stops_before_the_door_across_it():
     assert abs(world.pose.y - 4.5) < 0.1  # the hallway's middle
     assert robot.explore().succeeded
     assert world.current_room() == "h"
+
+
+def test_a_bed_that_hides_the_far_wall_is_in_the_room_it_stands_in():
+    """The bed spans the bedroom's far wall, so the laser's extent of the room ends
+    at the bed's face and the bed's centre lies half its depth beyond: the bed is
+    still the bedroom's (the camera cannot see through the wall), and the oracle
+    recognises the room."""
+    layout = HouseLayout(
+        "bed-hides-wall",
+        (Room("h", "Hallway", Rect(0, 0, 3, 2)), Room("n", "BedRoom", Rect(0, 2, 2.5, 6.1))),
+        (Door("d1", ("h", "n"), (1.05, 2.0), MIN_DOOR_WIDTH),),
+        (
+            HouseObject("rack1", "ShoeRack", "h", (2.5, 0.26, 0.0), (0.8, 0.35)),
+            HouseObject("bed1", "Bed", "n", (1.25, 5.52, 0.0), (2.0, 1.0)),
+        ),
+        Start("h", (1.5, 1.0, math.pi / 2)),
+        "BedRoom",
+    ).validate()
+    env = HouseEnv(layout=layout, max_behaviors=10)
+    agent = OracleAgent()
+    situation, info = env.reset(seed=0)
+    done = False
+    while not done:
+        behavior = agent(env, situation, tuple(info["valid_behaviors"]))
+        situation, _, terminated, truncated, info = env.step(behavior)
+        done = terminated or truncated
+    assert info["success"]
+    assert "bed1" in dict(env.perception.objects())

@@ -41,6 +41,7 @@ from wrra.perception.pose_estimate import DoorLandmark
 __all__ = [
     "BEYOND_MARGIN_M",
     "EXTENT_MARGIN_M",
+    "FACE_DEPTH_M",
     "GAP_RUN_M",
     "GAP_TOLERANCE_M",
     "WALL_BIN_M",
@@ -63,6 +64,12 @@ GAP_TOLERANCE_M = 0.8
 EXTENT_MARGIN_M = 0.5
 #: Door gap width assumed when a marker does not encode one (the layouts' widest).
 DEFAULT_GAP_M = 1.2
+#: An object's own face, the first the laser meets on the line of sight to its
+#: centre, lies at most this far (metres) before that centre: half the depth of a
+#: deep piece of furniture (a bed along the wall), with room for range noise.
+FACE_DEPTH_M = 1.0
+#: A scan point lies on the line of sight when it is this close (metres) to it.
+_SIGHT_LINE_M = 0.15
 
 
 def detection_point(pose: Pose, bearing: float, distance: float) -> tuple[float, float]:
@@ -382,6 +389,30 @@ class PlaceExtent:
                 if keep.any():
                     self._box = _walls_box(pts[keep], origins[keep])
         return self._box
+
+    def faces(
+        self, origin: tuple[float, float], point: tuple[float, float], depth: float = FACE_DEPTH_M
+    ) -> bool:
+        """True when the first scan point on the line of sight ``origin -> point``
+        lies at most ``depth`` before ``point``: the laser met the object's own face.
+        Walls hide from the cameras what lies behind them, so an object seen whose
+        face ends the place's extent on a side (a bed hiding the wall it stands
+        against) belongs to the place though its centre lies beyond that side."""
+        if not self._points:
+            return False
+        pts = np.concatenate(self._points)
+        dx, dy = point[0] - origin[0], point[1] - origin[1]
+        rng = math.hypot(dx, dy)
+        if rng < 1e-9:
+            return False
+        ux, uy = dx / rng, dy / rng
+        rx, ry = pts[:, 0] - origin[0], pts[:, 1] - origin[1]
+        along = rx * ux + ry * uy
+        near = (np.abs(ry * ux - rx * uy) < _SIGHT_LINE_M) & (along > 0.0)
+        if not near.any():
+            return False
+        first = float(along[near].min())
+        return rng - depth <= first <= rng + _SIGHT_LINE_M
 
     def contains(self, point: tuple[float, float], margin: float = EXTENT_MARGIN_M) -> bool:
         """True when ``point`` is inside the box grown by ``margin`` (or no scan yet)."""

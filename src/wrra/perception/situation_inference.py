@@ -589,7 +589,7 @@ class SituationInference:
             return
         extent = self._extent(place)
         extent.set_doors(self._door_marks(place))
-        if where is None or not extent.contains(point):
+        if where is None or not (extent.contains(point) or extent.faces(origin, point)):
             # Beyond a wall of this place, seen through a door not known yet:
             # better unplaced than misplaced.
             if m.place_of(detection.object_id) is None:
