@@ -17,7 +17,8 @@ of laser hits and door estimates), started afresh when it passes a door. Behavio
   from the door camera, its normal from the laser hits of its wall; a door whose wall
   the laser has not seen yet is approached first.
 * ``pass_door(d)``: from the front of ``d`` drive through its centre to
-  ``pass_depth_m`` beyond it, facing into the next place.
+  ``pass_depth_m`` beyond it, facing into the next place; in a shallower place
+  (the laser's depth, or a door the camera shows across the way) to its middle.
 
 Look points are the centre of the place's sensed extent (or, in a long place, the
 quarter points of its long axis); the frontier is where laser beams ended in free
