@@ -327,3 +327,27 @@ def test_place_extent_ends_at_the_wall_behind_a_piece_of_furniture():
     segments = [*SIDE_WALLS, ((0.0, 7.0), (3.0, 7.0)), ((1.0, 6.4), (2.2, 6.4))]
     for xs in ((0.3, 0.6, 0.9), (1.5, 2.5)):
         assert _extent_of(segments, xs).box[3] == pytest.approx(7.0)
+
+
+def test_an_object_is_its_own_face_only_close_behind_the_first_hit_on_its_sight_line():
+    ext = PlaceExtent()
+    # A face across y = 3 from x = 1 to 3, with a gap at x in (1.8, 2.2).
+    face = np.array([[x, 3.0] for x in np.arange(1.0, 3.01, 0.1) if abs(x - 2.0) > 0.25])
+    ext.add_points(face, (2.0, 1.0))
+    assert ext.faces((2.0, 1.0), (1.0, 3.5))  # a bed's centre half its depth behind
+    assert not ext.faces((2.0, 1.0), (1.3, 5.5))  # far behind the face: another room
+    assert not ext.faces((2.0, 1.0), (2.0, 3.5))  # seen through the gap: no face met
+    assert not PlaceExtent().faces((2.0, 1.0), (2.0, 3.5))
+
+
+def test_a_face_met_beyond_the_places_extent_does_not_make_the_object_its_own():
+    # A room [0, 4] x [0, 3] scanned from (3, 1); one beam through a gap of its wall
+    # y = 3 (a door not known yet) met an object's face at y = 4, in the next room.
+    ext = PlaceExtent()
+    xs, ys = np.arange(0.0, 4.01, 0.1), np.arange(0.0, 3.01, 0.1)
+    walls = [[x, 3.0] for x in xs if abs(x - 3.0) > 0.35] + [[x, 0.0] for x in xs]
+    walls += [[0.0, y] for y in ys] + [[4.0, y] for y in ys]
+    ext.add_points(np.array(walls), (3.0, 1.0))
+    ext.add_points(np.array([[3.0, 4.0]]), (3.0, 1.0))
+    assert ext.box == pytest.approx((0.0, 0.0, 4.0, 3.0))
+    assert not ext.faces((3.0, 1.0), (3.0, 4.4))

@@ -70,6 +70,10 @@ DEFAULT_GAP_M = 1.2
 FACE_DEPTH_M = 1.0
 #: A scan point lies on the line of sight when it is this close (metres) to it.
 _SIGHT_LINE_M = 0.15
+#: The face met on the line of sight bounds the place when it lies this close
+#: (metres) to the extent or inside it (the extent's side ends on the farthest hit
+#: of its wall, so the face lies within it, up to rounding).
+_FACE_INSIDE_M = 0.05
 
 
 def detection_point(pose: Pose, bearing: float, distance: float) -> tuple[float, float]:
@@ -394,11 +398,14 @@ class PlaceExtent:
         self, origin: tuple[float, float], point: tuple[float, float], depth: float = FACE_DEPTH_M
     ) -> bool:
         """True when the first scan point on the line of sight ``origin -> point``
-        lies at most ``depth`` before ``point``: the laser met the object's own face.
-        Walls hide from the cameras what lies behind them, so an object seen whose
-        face ends the place's extent on a side (a bed hiding the wall it stands
-        against) belongs to the place though its centre lies beyond that side."""
-        if not self._points:
+        lies at most ``depth`` before ``point`` and within the place's extent: the
+        laser met the object's own face, and that face bounds the place. Walls hide
+        from the cameras what lies behind them, so an object seen whose face ends
+        the place's extent on a side (a bed hiding the wall it stands against)
+        belongs to the place though its centre lies beyond that side; a face the
+        laser met beyond the extent (through a door not known yet) does not."""
+        box = self.box
+        if box is None:
             return False
         pts = np.concatenate(self._points)
         dx, dy = point[0] - origin[0], point[1] - origin[1]
@@ -411,8 +418,14 @@ class PlaceExtent:
         near = (np.abs(ry * ux - rx * uy) < _SIGHT_LINE_M) & (along > 0.0)
         if not near.any():
             return False
-        first = float(along[near].min())
-        return rng - depth <= first <= rng + _SIGHT_LINE_M
+        k = int(np.argmin(np.where(near, along, np.inf)))
+        first = float(along[k])
+        if not rng - depth <= first <= rng + _SIGHT_LINE_M:
+            return False
+        x0, y0, x1, y1 = box
+        x, y = pts[k]
+        m = _FACE_INSIDE_M
+        return bool(x0 - m <= x <= x1 + m and y0 - m <= y <= y1 + m)
 
     def contains(self, point: tuple[float, float], margin: float = EXTENT_MARGIN_M) -> bool:
         """True when ``point`` is inside the box grown by ``margin`` (or no scan yet)."""
