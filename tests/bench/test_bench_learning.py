@@ -62,7 +62,7 @@ def test_tiny_learning_benchmark_reports_every_part():
 
 def test_tiny_transfer_study_reports_each_variant_and_family(tmp_path):
     report = run_transfer_study(
-        variants=("default", "roles-phi"),
+        variants=("default", "renaming-phi"),
         seeds=1,
         source_episodes=3,
         source_houses=2,
@@ -76,11 +76,11 @@ def test_tiny_transfer_study_reports_each_variant_and_family(tmp_path):
     )
     assert report.figures["failed_runs"] == 0
     figures = report.figures["variants"]
-    assert set(figures) == {"default", "roles-phi", "paper-policy"}
+    assert set(figures) == {"default", "renaming-phi", "paper-policy"}
     # every held-out family is a target, reported on its own, and the hand-written house
     families = {"eval", "stress", "large", "grid", "grid3x3"}
     assert set(figures["paper-policy"]) == families
-    for variant in ("default", "roles-phi"):
+    for variant in ("default", "renaming-phi"):
         assert set(figures[variant]) == families
         for family in families:
             fig = figures[variant][family]
@@ -90,11 +90,11 @@ def test_tiny_transfer_study_reports_each_variant_and_family(tmp_path):
             assert fig["houses"] == 1
     assert figures["paper-policy"]["grid3x3"]["policy_success"] == 1.0
     text = str(report)
-    assert "| roles-phi | grid3x3 (1) |" in text
+    assert "| renaming-phi | grid3x3 (1) |" in text
     assert (tmp_path / "study.md").read_text(encoding="utf-8") == text + "\n"
     # each variant's source policy was saved, with the variant's φ in its metadata
-    policy = json.loads((tmp_path / "policies/roles-phi/seed-0/policy.json").read_text())
-    assert policy["metadata"]["config"]["abstraction"] == "roles"
+    policy = json.loads((tmp_path / "policies/renaming-phi/seed-0/policy.json").read_text())
+    assert policy["metadata"]["config"]["abstraction"] == "renaming"
 
 
 def test_unknown_variant_is_refused():
@@ -142,4 +142,4 @@ def test_cli_ablation_rejects_an_unknown_variant(capsys):
 
     assert main(["bench", "learning", "--ablation", "--variants", "default", "nope"]) == 2
     err = capsys.readouterr().err
-    assert "unknown variant(s) ['nope']" in err and "roles-phi" in err
+    assert "unknown variant(s) ['nope']" in err and "renaming-phi" in err

@@ -98,12 +98,14 @@ def test_a_learner_on_role_classes_knows_rooms_with_more_doors(tmp_path: Path) -
     valid = [A("findDoor()"), *(A(f"goToDoor(k{i})") for i in (1, 2, 3, 8, 9))]
     probs = policy.probabilities(s, valid)
     assert probs[A("goToDoor(k1)")] == probs[A("goToDoor(k3)")] > probs[A("goToDoor(k8)")]
-    renaming = TwoLevelSarsa(SarsaConfig(seed=0))
+    renaming = TwoLevelSarsa(SarsaConfig(seed=0, abstraction="renaming"))
     renaming.learn(house_env("c1", "c2", "p1"), 60, progress=False)
     assert renaming.abstract_policy().row(s) is None
     # Q_ab of one φ does not start a learner of another.
     with pytest.raises(ConfigError, match="'roles' abstraction"):
-        TwoLevelSarsa.from_transfer(SarsaConfig(), tmp_path / "policy.json", tmp_path / "q.json")
+        TwoLevelSarsa.from_transfer(
+            SarsaConfig(abstraction="renaming"), tmp_path / "policy.json", tmp_path / "q.json"
+        )
     TwoLevelSarsa.from_transfer(config, tmp_path / "policy.json", tmp_path / "q.json")
 
 

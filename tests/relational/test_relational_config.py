@@ -21,12 +21,14 @@ def test_defaults_are_valid_and_documented() -> None:
 def test_transfer_defaults_are_the_chosen_ingredients() -> None:
     config = SarsaConfig()
     assert (config.abstraction, config.ground_init, config.exploration) == (
-        "renaming",
+        "roles",
         "abstract",
         "abstract",
     )
     assert config.q_abstract_init < 0.0 <= config.q_init
-    for name in ("abstraction", "ground_init", "exploration", "q_abstract_init"):
+    assert config.export_temperature < config.temperature
+    names = ("abstraction", "ground_init", "exploration", "q_abstract_init", "export_temperature")
+    for name in names:
         doc = _field_doc(name)
         assert "Default" in doc or "Not 0" in doc, name
 

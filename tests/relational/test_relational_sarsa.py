@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -30,6 +31,8 @@ OPTIMAL = [A("findDoor()"), A("goToDoor(c1)"), A("goToNextPlace(p1)")]
 #: The value rules before transfer-preserving initialization (these tests' numbers
 #: were computed by hand for them).
 OLD_VALUES = {"ground_init": "constant", "q_abstract_init": 0.0}
+#: The tests keyed by renaming σ (SIGMA_DOORS) name that φ; the default is the role φ.
+RENAMING_PHI = {"abstraction": "renaming"}
 
 
 # --- exact values ---------------------------------------------------------------
@@ -90,7 +93,8 @@ def test_exact_values_with_ground_values_initialized_from_q_ab() -> None:
 
 def test_ground_values_start_from_a_transferred_q_ab() -> None:
     q = {SIGMA_DOORS: {A("goToDoor(Y)"): 3.0, FIND: 1.0}}
-    agent = TwoLevelSarsa(SarsaConfig(kappa=0.0, epsilon=0.0, epsilon_min=0.0), q_abstract=q)
+    config = SarsaConfig(kappa=0.0, epsilon=0.0, epsilon_min=0.0, **RENAMING_PHI)
+    agent = TwoLevelSarsa(config, q_abstract=q)
     assert agent.q_value(DOORS, A("goToDoor(d2)")) == 3.0
     assert agent.q_value(DOORS, FIND) == 1.0
     # the ground level, acting greedily from the start, follows what was transferred
@@ -98,14 +102,14 @@ def test_ground_values_start_from_a_transferred_q_ab() -> None:
         A("goToDoor(d1)"),
         A("goToDoor(d2)"),
     }
-    blank = TwoLevelSarsa(SarsaConfig(ground_init="constant"), q_abstract=q)
+    blank = TwoLevelSarsa(SarsaConfig(ground_init="constant", **RENAMING_PHI), q_abstract=q)
     assert blank.q_value(DOORS, A("goToDoor(d2)")) == 0.0
 
 
 def test_exploration_is_drawn_from_the_abstract_policy() -> None:
     q = {SIGMA_DOORS: {A("goToDoor(Y)"): 1.0, FIND: 0.0}}
     p_door = math.exp(2.0) / (math.exp(2.0) + 1.0)  # softmax, temperature 0.5
-    guided = TwoLevelSarsa(SarsaConfig(kappa=0.0, epsilon=0.2), q_abstract=q)
+    guided = TwoLevelSarsa(SarsaConfig(kappa=0.0, epsilon=0.2, **RENAMING_PHI), q_abstract=q)
     # Q_g reads Q_ab: both doors are greedy; the ε-part follows π_ab grounded.
     assert guided.probabilities(DOORS, DOOR_VALID) == pytest.approx(
         {
@@ -115,7 +119,7 @@ def test_exploration_is_drawn_from_the_abstract_policy() -> None:
         }
     )
     uniform = TwoLevelSarsa(
-        SarsaConfig(kappa=0.0, epsilon=0.2, exploration="uniform"), q_abstract=q
+        SarsaConfig(kappa=0.0, epsilon=0.2, exploration="uniform", **RENAMING_PHI), q_abstract=q
     )
     assert uniform.probabilities(DOORS, DOOR_VALID) == pytest.approx(
         {DOOR_VALID[0]: 0.2 / 3, DOOR_VALID[1]: 0.4 + 0.2 / 3, DOOR_VALID[2]: 0.4 + 0.2 / 3}
@@ -124,7 +128,7 @@ def test_exploration_is_drawn_from_the_abstract_policy() -> None:
 
 def test_the_prior_softmax_ground_policy_tilts_pi_ab_by_the_ground_values() -> None:
     q = {SIGMA_DOORS: {A("goToDoor(Y)"): 1.0, FIND: 0.0}}
-    config = SarsaConfig(kappa=0.0, epsilon=0.2, ground_policy="prior_softmax")
+    config = SarsaConfig(kappa=0.0, epsilon=0.2, ground_policy="prior_softmax", **RENAMING_PHI)
     agent = TwoLevelSarsa(config, q_abstract=q)
     p_door = math.exp(2.0) / (math.exp(2.0) + 1.0)  # π_ab's mass on goToDoor, τ 0.5
     pi = [1 - p_door, p_door / 2, p_door / 2]  # π_ab grounded over DOOR_VALID
@@ -215,10 +219,11 @@ def test_softmax_and_epsilon_soft_abstract_policies(abstraction: str, sigma: Sit
 def test_a_starting_policy_is_blended_with_the_learned_one() -> None:
     start = AbstractPolicy({SIGMA_DOORS: {FIND: 1.0}})
     q = {SIGMA_DOORS: {A("goToDoor(Y)"): 1.0, FIND: 0.0}}
-    kept = TwoLevelSarsa(SarsaConfig(kappa=math.inf), abstract_policy=start, q_abstract=q)
+    config = SarsaConfig(kappa=math.inf, **RENAMING_PHI)
+    kept = TwoLevelSarsa(config, abstract_policy=start, q_abstract=q)
     assert kept.probabilities(DOORS, DOOR_VALID)[FIND] == pytest.approx(1.0)
     ignored = TwoLevelSarsa(
-        SarsaConfig(kappa=math.inf, transfer_kappa=0.0), abstract_policy=start, q_abstract=q
+        replace(config, transfer_kappa=0.0), abstract_policy=start, q_abstract=q
     )
     p_door = math.exp(2.0) / (math.exp(2.0) + 1.0)
     assert ignored.probabilities(DOORS, DOOR_VALID)[FIND] == pytest.approx(1 - p_door)
@@ -318,6 +323,18 @@ def test_exported_policy_covers_what_was_met() -> None:
     assert policy.metadata["episodes"] == 30
     for row in policy.table.values():
         assert sum(row.values()) == pytest.approx(1.0)
+
+
+def test_the_exported_policy_is_greedier_than_the_acting_one() -> None:
+    q = {SIGMA_DOORS: {A("goToDoor(Y)"): 1.0, FIND: 0.0}}
+    config = SarsaConfig(kappa=math.inf, export_temperature=0.25, **RENAMING_PHI)
+    agent = TwoLevelSarsa(config, q_abstract=q)
+    acting = agent.probabilities(DOORS, DOOR_VALID)  # at temperature 0.5
+    assert acting[FIND] == pytest.approx(1.0 / (1.0 + math.exp(2.0)))
+    row = agent.abstract_policy().row(DOORS)
+    assert row is not None
+    assert row[FIND] == pytest.approx(1.0 / (1.0 + math.exp(4.0)))  # a step worse: e^-4
+    assert row[A("goToDoor(Y)")] == pytest.approx(1.0 / (1.0 + math.exp(-4.0)))
 
 
 # --- running episodes -------------------------------------------------------------
@@ -430,11 +447,11 @@ def test_construction_errors() -> None:
 @pytest.mark.parametrize(
     "config",
     [
-        SarsaConfig(kappa=1.0, epsilon=0.3, seed=3),
+        SarsaConfig(kappa=1.0, epsilon=0.3, seed=3, **RENAMING_PHI),
         SarsaConfig(kappa=1.0, epsilon=0.3, seed=3, abstraction="roles"),
         SarsaConfig(kappa=2.0, epsilon=0.5, exploration="uniform", grounding="ground_values"),
         SarsaConfig(kappa=1.0, policy_form="epsilon_soft", abstract_epsilon=0.3, seed=5),
-        SarsaConfig(kappa=1.0, epsilon=0.3, ground_policy="prior_softmax", seed=6),
+        SarsaConfig(kappa=1.0, epsilon=0.3, ground_policy="prior_softmax", seed=6, **RENAMING_PHI),
     ],
 )
 def test_probabilities_are_the_frequencies_of_act(config: SarsaConfig) -> None:
@@ -463,7 +480,7 @@ def test_probabilities_are_the_frequencies_of_act(config: SarsaConfig) -> None:
 
 def test_greedy_probabilities_put_all_mass_on_the_greedy_choice() -> None:
     q = {SIGMA_DOORS: {A("goToDoor(Y)"): 1.0, FIND: 0.0}}
-    agent = TwoLevelSarsa(SarsaConfig(kappa=math.inf), q_abstract=q)
+    agent = TwoLevelSarsa(SarsaConfig(kappa=math.inf, **RENAMING_PHI), q_abstract=q)
     greedy = agent.probabilities(DOORS, DOOR_VALID, greedy=True)
     assert greedy == {DOOR_VALID[0]: 0.0, DOOR_VALID[1]: 0.5, DOOR_VALID[2]: 0.5}
     assert {agent.act(DOORS, DOOR_VALID, greedy=True) for _ in range(30)} == set(DOOR_VALID[1:])
@@ -507,7 +524,9 @@ def test_a_q_table_of_another_phi_is_refused(tmp_path: Path) -> None:
     source.learn(chain_env(), 2, progress=False)
     source.save(tmp_path / "policy.json", tmp_path / "q.json")
     with pytest.raises(ConfigError, match="Q_ab over the 'roles' abstraction"):
-        TwoLevelSarsa.from_transfer(SarsaConfig(), tmp_path / "policy.json", tmp_path / "q.json")
+        TwoLevelSarsa.from_transfer(
+            SarsaConfig(**RENAMING_PHI), tmp_path / "policy.json", tmp_path / "q.json"
+        )
 
 
 @pytest.mark.parametrize("grounding", ["uniform", "ground_values"])

@@ -277,14 +277,18 @@ def run_learning_benchmark(
 
 # ---------------------------------------------------------------- the transfer study
 
-#: Each ingredient of the default learner switched back to the rule it replaced,
-#: and two measured alternatives that are not defaults switched on: the role φ
-#: (``SarsaConfig.abstraction``) and the ground level tilting π_ab by its values
-#: (``SarsaConfig.ground_policy``); ``before`` has the three value and exploration
-#: rules switched back.
+#: Each ingredient of the default learner switched back to the rule it replaced
+#: (the renaming φ, π_ab exported at the learning temperature 0.5, optimistic Q_ab,
+#: constant ground values, uniform exploration), and measured alternatives that are
+#: not defaults switched on: the renaming φ with the role-pattern fallback of rare
+#: rows (``SarsaConfig.prior_fallback``) and the ground level tilting π_ab by its
+#: values (``SarsaConfig.ground_policy``); ``before`` has the three value and
+#: exploration rules switched back.
 ABLATION: dict[str, tuple[tuple[str, Any], ...]] = {
     "default": (),
-    "roles-phi": (("abstraction", "roles"),),
+    "renaming-phi": (("abstraction", "renaming"),),
+    "renaming-fallback": (("abstraction", "renaming"), ("prior_fallback", 10.0)),
+    "soft-export": (("export_temperature", 0.5),),
     "optimistic-q-ab": (("q_abstract_init", 0.0),),
     "constant-ground-init": (("ground_init", "constant"),),
     "uniform-exploration": (("exploration", "uniform"),),

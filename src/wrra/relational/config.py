@@ -70,6 +70,22 @@ class SarsaConfig:
     temperature: float = 0.5
     """Softmax temperature of π_ab, > 0. Lower is greedier."""
 
+    export_temperature: float = 0.25
+    """Softmax temperature of the exported π_ab (``abstract_policy``, ``save``: the
+    policy another house starts from), > 0; learning acts at ``temperature``. The
+    rule: rewards are −1 per behavior, so a behavior whose Q_ab is one step worse
+    than the best is exported with e^(−1/τ) of its probability; at τ = 0.25 that is
+    e^−4 ≈ 1/55 (at 0.5, e^−2 ≈ 1/7, which left 10–15% of π_ab on wasteful
+    behaviors), while behaviors within a fraction of a step of each other still
+    share the mass, so a ground situation that recurs in several places does not
+    lock the robot into one choice (at 0.1, and fully greedy, π_ab alone looped on
+    some ``eval`` houses and failed every episode there). Default 0.25, measured
+    zero-shot with the role φ (same run as ``abstraction``), success / SPL at 0.25
+    against 0.5: ``eval`` 1.00 / 0.90 against 1.00 / 0.83, ``stress`` 0.88 / 0.40
+    against 0.80 / 0.39, ``large`` 1.00 / 0.30 against 0.97 / 0.25, ``grid`` 0.93
+    / 0.68 against 1.00 / 0.71, hand-written houses equal (ablation variant
+    ``soft-export``)."""
+
     abstract_epsilon: float = 0.1
     """ε_ab of the ε-soft π_ab, in [0, 1]."""
 
@@ -91,27 +107,25 @@ class SarsaConfig:
     ``"uniform"`` among its valid groundings (the paper's random choice of a door),
     or ``"ground_values"``: the grounding with the highest Q_g (ties uniform)."""
 
-    abstraction: str = "renaming"
+    abstraction: str = "roles"
     """φ, the map from ground to abstract situations, by name in
-    :data:`~wrra.relational.abstractions.ABSTRACTIONS`: ``"renaming"``
-    (:mod:`wrra.relational.abstraction`: one variable per term, situations equal
-    only up to renaming) or ``"roles"`` (:mod:`wrra.relational.roles`: terms that
-    play the same role become one variable, so a situation with three doors of a
-    kind in view abstracts as with one, the paper's existential reading, and π_ab
-    has a row for any number of doors). Default ``"renaming"``, because the
-    transfer study (``wrra bench learning --ablation``, 3 seeds, the other defaults
-    as here) found the role φ no better on held-out houses: on 20 ``eval`` houses
-    π_ab alone had success / SPL 0.97 / 0.63 with roles against 0.99 / 0.66, and
-    transfer learning SPL 0.65 against 0.70 in its first 5 episodes (0.82 both in
-    episodes 26–30); on the hand-written ranch π_ab alone had SPL 0.50 against
-    0.71. On every held-out family (``wrra bench learning --ablation --variants
-    default roles-phi --seeds 1 --eval-houses 4``: houses 0–3 of each) it is
-    still mixed, π_ab alone success / SPL with roles against renaming: ``eval``
-    0.88 / 0.57 against 1.00 / 0.75, ``grid`` 0.75 / 0.50 against 0.88 / 0.51,
-    ``large`` 0.78 / 0.27 against 0.53 / 0.18, ``stress`` 0.90 / 0.38 against
-    0.95 / 0.36. An unseen many-door σ under the renaming φ falls back to a
-    uniform choice, which explores; the role φ sends the robot to the doors in
-    view, which pays in the many-door hallways of ``large``."""
+    :data:`~wrra.relational.abstractions.ABSTRACTIONS`: ``"roles"``
+    (:mod:`wrra.relational.roles`: terms that play the same role become one
+    variable, so a situation with three doors of a kind in view abstracts as with
+    one, the paper's existential reading, and π_ab has a row for any number of
+    doors) or ``"renaming"`` (:mod:`wrra.relational.abstraction`: one variable per
+    term, situations equal only up to renaming). Default ``"roles"``: under the
+    renaming φ a σ with more doors than the source houses showed has no row (a
+    uniform choice) and a row met a few times stays near uniform, while the role φ
+    carries what was learned with one door to nine. Measured zero-shot (π_ab alone,
+    source 300 episodes on 40 ``train`` houses, seed 0, houses 0–3 of each family,
+    10 episodes each, exported at ``export_temperature`` 0.25), success / SPL, roles
+    against renaming: ``eval`` 1.00 / 0.90 against 0.97 / 0.75, ``stress`` 0.88 /
+    0.40 against 0.57 / 0.23, ``large`` 1.00 / 0.30 against 0.65 / 0.17, ``grid``
+    0.93 / 0.68 against 0.75 / 0.48, the ranch 1.00 / 1.00 against 0.80 / 0.35, the
+    3 × 3 grid 1.00 / 0.99 against 0.70 / 0.70 (ablation variant
+    ``renaming-phi``). Before the belief atoms and the current perception, the two
+    were mixed and renaming was the default."""
 
     ground_init: str = "abstract"
     """Initial value of a ground pair (s, a), fixed for every valid a when the
@@ -172,6 +186,21 @@ class SarsaConfig:
     1.00 / 0.98 against 0.63 / 0.55 on the grid, 0.93 / 0.50 against 0.57 / 0.35
     on the ranch."""
 
+    prior_fallback: float = 0.0
+    """k of :class:`~wrra.relational.fallback.CoarseFallback`, >= 0: a transferred
+    π_0 over the renaming φ, saved with source visits, has each row shrunk toward
+    the mean row of its role pattern, P = (v·P_σ + k·P_ρ) / (v + k) with v the
+    row's source visits, so a σ met rarely (or never) in the source acts as the
+    situations that differ from it only in how many terms play each role. It does
+    nothing to a policy over the role φ (the default ``abstraction``), so the
+    default is ``0``; with ``abstraction="renaming"`` k = 10 is the choice.
+    Measured zero-shot with the renaming φ (ablation variant
+    ``renaming-fallback``; same run as ``abstraction``, export at 0.5), success /
+    SPL with k = 10 against 0: ``stress`` 0.88 / 0.35 against 0.70 / 0.33,
+    ``large`` 0.75 / 0.17 against 0.62 / 0.12, the ranch 1.00 / 0.70 against 0.70 /
+    0.28, ``eval``, ``grid`` and the 3 × 3 grid about equal; still below the role
+    φ on every family."""
+
     use_abstract: bool = True
     """False gives plain ground SARSA (no Q_ab, no π_ab), for comparison."""
 
@@ -219,9 +248,11 @@ class SarsaConfig:
         ):
             if getattr(self, name) not in allowed:
                 raise fail(name, f"expected one of {', '.join(allowed)}")
-        for name in ("temperature", "ground_temperature"):
+        for name in ("temperature", "export_temperature", "ground_temperature"):
             if not (0.0 < getattr(self, name) < math.inf):
                 raise fail(name, "must be positive and finite")
+        if not (0.0 <= self.prior_fallback < math.inf):
+            raise fail("prior_fallback", "must be >= 0 and finite")
         for name in ("kappa", "transfer_kappa"):
             if getattr(self, name) < 0.0:
                 raise fail(name, "must be >= 0 (math.inf allowed)")

@@ -30,8 +30,11 @@ The module reads top to bottom as the algorithm runs:
    their abstract pairs' values at that time (``ground_init``). Truncation
    bootstraps from the action the policy would take next (a time limit is not a
    terminal state); termination does not bootstrap. ε decays per episode.
-4. Episodes (``learn``, ``evaluate``), inspection and export. :meth:`~TwoLevelSarsa.save`
-   writes π_ab and Q_ab with one shared ``run_id``, and
+4. Episodes (``learn``, ``evaluate``), inspection and export. The exported π_ab is
+   the softmax of Q_ab at ``export_temperature`` (greedier than acting's
+   ``temperature``); a transferred π_0 over the renaming φ can lean on its role
+   patterns where it was seen rarely (``prior_fallback``, :mod:`wrra.relational.fallback`).
+   :meth:`~TwoLevelSarsa.save` writes π_ab and Q_ab with one shared ``run_id``, and
    :meth:`~TwoLevelSarsa.from_transfer` refuses a pair whose ids differ.
 
 All randomness comes from the learner's seeded generator; behaviors are sorted by
@@ -52,6 +55,7 @@ import numpy as np
 from wrra.errors import ConfigError, PolicyFormatError
 from wrra.relational.abstractions import Abstraction, get_abstraction
 from wrra.relational.config import SarsaConfig
+from wrra.relational.fallback import with_fallback
 from wrra.relational.logic import Atom, Situation
 from wrra.relational.policy import (
     RUN_ID,
@@ -155,7 +159,12 @@ class TwoLevelSarsa:
         self.q_abstract: dict[Key, float] = {}  # Q_ab(σ, α), updated or loaded
         self.n_ground: dict[Situation, int] = {}  # n(s): times acted in s while learning
         self.n_abstract: dict[Situation, int] = {}  # m(σ): abstract updates at σ
-        self.prior = abstract_policy
+        # Rows seen rarely in the source lean on their role pattern (fallback.py).
+        self.prior = (
+            None
+            if abstract_policy is None
+            else with_fallback(abstract_policy, config.prior_fallback)
+        )
         # π_0's row per (s, valid behaviors), normalized over the valid α; None: no opinion.
         self._prior_rows: dict[tuple[Situation, tuple[Atom, ...]], dict[Atom, float] | None] = {}
         self._met: dict[Situation, set[Atom]] = {}  # σ -> abstract behaviors found valid
@@ -269,15 +278,21 @@ class TwoLevelSarsa:
         return self._prior_rows[key]
 
     def _pi_ab(
-        self, sigma: Situation, alphas: Sequence[Atom], prior: Mapping[Atom, float] | None
+        self,
+        sigma: Situation,
+        alphas: Sequence[Atom],
+        prior: Mapping[Atom, float] | None,
+        temperature: float | None = None,
     ) -> list[float]:
-        """π_ab(σ, ·) over ``alphas``: the learned softmax or ε-soft of Q_ab, blended
-        with the starting policy's row when there is one."""
+        """π_ab(σ, ·) over ``alphas``: the learned softmax (at ``temperature``, the
+        configured one when None) or ε-soft of Q_ab, blended with the starting
+        policy's row when there is one."""
         cfg = self.config
+        tau = cfg.temperature if temperature is None else temperature
         qs = [self._q_ab(sigma, alpha) for alpha in alphas]
         if cfg.policy_form == "softmax":
             top = max(qs)
-            weights = [math.exp((q - top) / cfg.temperature) for q in qs]
+            weights = [math.exp((q - top) / tau) for q in qs]
             total = sum(weights)
             probs = [x / total for x in weights]
         else:
@@ -647,7 +662,8 @@ class TwoLevelSarsa:
                 prior = {
                     alpha: sum(r.get(alpha, 0.0) for r in rows) / len(rows) for alpha in alphas
                 }
-            table[sigma] = dict(zip(alphas, self._pi_ab(sigma, alphas, prior), strict=True))
+            probs = self._pi_ab(sigma, alphas, prior, self.config.export_temperature)
+            table[sigma] = dict(zip(alphas, probs, strict=True))
         visits = {str(sigma): 0 for sigma in self._met}
         for s, n in self.n_ground.items():
             visits[str(self.phi.abstract(s))] += n
