@@ -4,14 +4,14 @@ An abstraction is φ (ground situation → abstract situation) with its abstract
 behaviors and grounding; learners and abstract policies take one by name
 (``SarsaConfig.abstraction``, the ``"abstraction"`` of a policy file's metadata).
 
-- ``"renaming"`` (:data:`RENAMING`, the default): :func:`~wrra.relational.abstraction.abstract`.
+- ``"renaming"`` (:data:`RENAMING`): :func:`~wrra.relational.abstraction.abstract`.
   Two situations share σ exactly when one is a renaming of the other, so a room with
   two unvisited doors in view and a room with three have different σ.
-- ``"roles"`` (:data:`ROLES`): :mod:`wrra.relational.roles`. Terms that play the same
-  role (occur in the same predicates, refined through the atoms they share) become
-  one variable, so σ says which kinds of terms exist, as the paper's rules read
-  ("some unvisited door is in view"), and what is learned with two doors in view
-  applies with nine.
+- ``"roles"`` (:data:`ROLES`, the learner's default): :mod:`wrra.relational.roles`.
+  Terms that play the same role (occur in the same predicates, refined through the
+  atoms they share) become one variable, so σ says which kinds of terms exist, as
+  the paper's rules read ("some unvisited door is in view"), and what is learned
+  with two doors in view applies with nine.
 
 Both keep φ's invariance under renaming, and grounding stays sound: a variable of
 σ grounds to every term of the class it stands for, each of which abstracts back.
