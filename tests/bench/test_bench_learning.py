@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import replace
 
 import pytest
 
 from wrra.baselines.agents import oracle_path_length
 from wrra.bench.learning import (
+    ABLATION,
     HAND_WRITTEN_HOUSES,
     run_learning_benchmark,
     run_transfer_study,
@@ -16,6 +18,17 @@ from wrra.bench.learning import (
 )
 from wrra.bench.schema import EpisodeRow
 from wrra.errors import ConfigError
+from wrra.relational.config import SarsaConfig
+
+
+def test_every_ablation_variant_is_a_valid_config_that_changes_the_default():
+    assert ABLATION["default"] == ()
+    for name, overrides in ABLATION.items():
+        config = replace(SarsaConfig(), **dict(overrides))
+        if name != "default":
+            assert config != SarsaConfig(), name
+            for field, value in overrides:
+                assert getattr(SarsaConfig(), field) != value, (name, field)
 
 
 def _rows(successes, behaviors):
