@@ -124,8 +124,10 @@ class SarsaConfig:
     0.40 against 0.57 / 0.23, ``large`` 1.00 / 0.30 against 0.65 / 0.17, ``grid``
     0.93 / 0.68 against 0.75 / 0.48, the ranch 1.00 / 1.00 against 0.80 / 0.35, the
     3 × 3 grid 1.00 / 0.99 against 0.70 / 0.70 (ablation variant
-    ``renaming-phi``). Before the belief atoms and the current perception, the two
-    were mixed and renaming was the default."""
+    ``renaming-phi``: ``wrra bench learning --ablation --variants default
+    renaming-phi soft-export renaming-fallback --seeds 1 --eval-houses 4``).
+    Before the belief atoms and the current perception, the two were mixed and
+    renaming was the default."""
 
     ground_init: str = "abstract"
     """Initial value of a ground pair (s, a), fixed for every valid a when the
@@ -194,12 +196,13 @@ class SarsaConfig:
     situations that differ from it only in how many terms play each role. It does
     nothing to a policy over the role φ (the default ``abstraction``), so the
     default is ``0``; with ``abstraction="renaming"`` k = 10 is the choice.
-    Measured zero-shot with the renaming φ (ablation variant
-    ``renaming-fallback``; same run as ``abstraction``, export at 0.5), success /
-    SPL with k = 10 against 0: ``stress`` 0.88 / 0.35 against 0.70 / 0.33,
-    ``large`` 0.75 / 0.17 against 0.62 / 0.12, the ranch 1.00 / 0.70 against 0.70 /
-    0.28, ``eval``, ``grid`` and the 3 × 3 grid about equal; still below the role
-    φ on every family."""
+    Measured zero-shot with the renaming φ (ablation variants
+    ``renaming-fallback`` against ``renaming-phi``, same run as ``abstraction``),
+    success / SPL with k = 10 against 0: ``stress`` 0.78 / 0.34 against 0.57 /
+    0.23, ``large`` 0.75 / 0.21 against 0.65 / 0.17, ``grid`` 0.80 / 0.49 against
+    0.75 / 0.48, the ranch 1.00 / 0.76 against 0.80 / 0.35, ``eval`` 0.97 / 0.73
+    against 0.97 / 0.75, the 3 × 3 grid 0.70 / 0.64 against 0.70 / 0.70; still
+    below the role φ on every family."""
 
     use_abstract: bool = True
     """False gives plain ground SARSA (no Q_ab, no π_ab), for comparison."""
