@@ -166,7 +166,14 @@ class SarsaConfig:
     falling late (SPL of episodes 26–30: 1.00 against 0.65) but held the learner
     near π_ab where π_ab was poor: 0.51 against 0.80 on ``large``, 0.63 against
     0.76 on ``stress``, about equal on ``eval`` (0.86 / 0.82) and ``grid`` (0.61 /
-    0.62). Without an abstract level, ``"epsilon_greedy"``."""
+    0.62). Measured again with the role φ and the export at 0.25 (``wrra bench
+    learning --ablation --variants default prior-softmax-ground --seeds 1
+    --eval-houses 4``, houses 0–3), SPL of episodes 21–30 with the tilt against
+    without: ``large`` 0.47 against 0.33, the 3 × 3 grid 0.99 against 0.94, but
+    ``stress`` 0.47 against 0.53, ``grid`` 0.73 against 0.79, ``eval`` 0.96 against
+    0.98; and, acting so during source training, its π_ab alone was worse on
+    ``stress`` (0.70 / 0.26 against 0.88 / 0.40). Without an abstract level,
+    ``"epsilon_greedy"``."""
 
     ground_temperature: float = 0.5
     """τ of ``ground_policy = "prior_softmax"``, > 0: how far a difference of
