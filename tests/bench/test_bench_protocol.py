@@ -21,7 +21,7 @@ from wrra.bench.protocol import (
     run_task,
 )
 from wrra.bench.runner import run_tasks
-from wrra.bench.transfer import _skip, run_transfer_benchmark
+from wrra.bench.transfer import _skip, run_inputs, run_transfer_benchmark
 from wrra.envs.config import WorldConfig
 from wrra.envs.house_env import HouseEnv
 from wrra.errors import ConfigError
@@ -158,6 +158,18 @@ def test_reuse_from_another_folder_runs_only_what_the_new_setting_changes(
         run_transfer_benchmark(protocol, tmp_path / "x", backend="serial", reuse_from=tmp_path)
     with pytest.raises(ConfigError, match="output folder"):
         run_transfer_benchmark(protocol, out, backend="serial", reuse_from=out)
+
+
+def test_a_runs_inputs_are_what_it_reads():
+    base = TransferProtocol(**TINY)
+    other = replace(base, seeds=5, methods=("oracle",), sb3_source_multiplier=10.0)
+    for method in ("oracle", "two-level-transfer", "dqn"):
+        task = RunTask(method, 0, 0, base, "p")
+        assert run_inputs(task) == run_inputs(replace(task, protocol=other)), method
+    sb3 = RunTask("dqn-transfer", 0, 0, base, "p")
+    assert run_inputs(sb3) != run_inputs(replace(sb3, protocol=other))
+    task = RunTask("oracle", 0, 0, base, "p")
+    assert run_inputs(task) != run_inputs(replace(task, protocol=replace(base, target_episodes=3)))
 
 
 def test_per_run_files_hold_their_settings(tiny_run: Path):

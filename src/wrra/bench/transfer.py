@@ -95,20 +95,22 @@ def _save_run(out: Path, result: TaskResult) -> None:
     atomic_write_text(_run_path(out, task), json_text(result.rows, settings))
 
 
+#: Protocol settings that choose which runs exist, not what one run does.
+_NOT_INPUTS = ("methods", "seeds")
+
+
 def run_inputs(task: RunTask) -> dict[str, Any]:
-    """The settings a run depends on: its protocol without the method list (runs are
-    independent) and, except for an SB3 ``*-transfer`` method, without the SB3 source
-    multiplier (no other method reads it)."""
-    inputs = _plain(task.protocol.to_dict())
-    del inputs["methods"]
-    if task.method not in SB3_TRANSFER_METHODS:
-        del inputs["sb3_source_multiplier"]
-    return inputs
+    """The settings a run depends on: its protocol without the method list and the
+    number of seeds (a run is one method and one seed, whatever the others are) and,
+    except for an SB3 ``*-transfer`` method, without the SB3 source multiplier (no
+    other method reads it)."""
+    return _saved_inputs({"protocol": _plain(task.protocol.to_dict())}, task)
 
 
 def _saved_inputs(settings: Mapping[str, Any], task: RunTask) -> dict[str, Any]:
     saved = dict(settings.get("protocol") or {})
-    saved.pop("methods", None)
+    for name in _NOT_INPUTS:
+        saved.pop(name, None)
     if task.method not in SB3_TRANSFER_METHODS:
         saved.pop("sb3_source_multiplier", None)
     return saved
