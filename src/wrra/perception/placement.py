@@ -389,6 +389,14 @@ class PlaceExtent:
             self._doors = doors
             self._dirty = True
 
+    def _stacked(self) -> tuple[np.ndarray, np.ndarray]:
+        """Every scan point and its origin as one array each; the lists are collapsed
+        to those arrays, so the next call concatenates only what was added since."""
+        if len(self._points) > 1:
+            self._points = [np.concatenate(self._points)]
+            self._origins = [np.concatenate(self._origins)]
+        return self._points[0], self._origins[0]
+
     @property
     def box(self) -> tuple[float, float, float, float] | None:
         """``(x0, y0, x1, y1)``, or ``None`` before any scan."""
@@ -396,8 +404,7 @@ class PlaceExtent:
             self._dirty = False
             self._box = None
             if self._points:
-                pts = np.concatenate(self._points)
-                origins = np.concatenate(self._origins)
+                pts, origins = self._stacked()
                 keep = np.ones(len(pts), dtype=bool)
                 for door in self._doors:
                     keep &= ~crosses_mask(origins, pts, door)
@@ -418,7 +425,7 @@ class PlaceExtent:
         box = self.box
         if box is None:
             return False
-        pts = np.concatenate(self._points)
+        pts, _ = self._stacked()
         dx, dy = point[0] - origin[0], point[1] - origin[1]
         rng = math.hypot(dx, dy)
         if rng < 1e-9:
