@@ -11,6 +11,7 @@ from wrra.baselines.sb3_agents import (
     load_sb3,
     make_sb3,
     rollout_steps,
+    run_sb3_episodes,
     train_sb3,
 )
 from wrra.envs.house_env import HouseEnv
@@ -103,6 +104,46 @@ def test_maskable_ppo_uses_the_wrappers_action_masks():
     for _ in range(20):
         action, _ = model.predict(obs, action_masks=mask)
         assert mask[int(action)], "a masked action was chosen"
+
+
+@pytest.mark.parametrize("algo", SB3_ALGOS)
+def test_a_pre_trained_model_runs_episodes_without_learning(algo, tmp_path):
+    source = FlatFeatures(HouseEnv(family="train", houses=2, max_behaviors=6))
+    model, _ = train_sb3(algo, source, total_steps=32, seed=0)
+    path = tmp_path / f"{algo}.zip"
+    model.save(path)
+    target = FlatFeatures(HouseEnv(layout="paper", max_behaviors=6))
+    loaded = load_sb3(algo, path, target, seed=4)
+    before = {k: v.clone() for k, v in loaded.policy.state_dict().items()}
+    records = run_sb3_episodes(loaded, target, 3, reset_seeds=[11, 12, 13])
+    assert [r.seed for r in records] == [11, 12, 13]
+    assert [r.episode for r in records] == [0, 1, 2]
+    assert all(1 <= r.behaviors <= 6 for r in records)
+    assert all(r.truncated == (not r.success) for r in records)  # 6 behaviors or the target
+    after = loaded.policy.state_dict()
+    assert all(torch.equal(before[k], after[k]) for k in before)  # nothing learned
+    # The same seeds give the same episodes.
+    again = run_sb3_episodes(load_sb3(algo, path, target, seed=4), target, 3, [11, 12, 13])
+    assert [(r.behaviors, r.success, r.path_length) for r in again] == [
+        (r.behaviors, r.success, r.path_length) for r in records
+    ]
+    with pytest.raises(ValueError, match="2 reset seeds for 3 episodes"):
+        run_sb3_episodes(loaded, target, 3, reset_seeds=[1, 2])
+
+
+def test_maskable_ppo_runs_among_the_valid_behaviors_only(monkeypatch):
+    env = FlatFeatures(HouseEnv(layout="paper", max_behaviors=8))
+    model = make_sb3("maskable_ppo", env, seed=0)
+    chosen = []
+    step = env.step
+
+    def checked(action):
+        chosen.append(bool(env.action_masks()[action]))
+        return step(action)
+
+    monkeypatch.setattr(env, "step", checked)
+    run_sb3_episodes(model, env, 2, reset_seeds=[0, 1])
+    assert chosen and all(chosen)
 
 
 def test_unknown_algorithm_and_budget_errors():

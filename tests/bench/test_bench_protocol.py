@@ -15,6 +15,8 @@ from wrra.bench.protocol import (
     METHODS,
     SB3_METHODS,
     SB3_TRANSFER_METHODS,
+    SB3_ZERO_SHOT_METHODS,
+    ZERO_SHOT_OF,
     RunTask,
     TransferProtocol,
     make_rounds,
@@ -124,7 +126,7 @@ def test_resume_reuses_every_finished_run(tiny_run: Path, tmp_path: Path):
 def test_reuse_from_another_folder_runs_only_what_the_new_setting_changes(
     tiny_run: Path, tmp_path: Path
 ):
-    # K = 2 after K = 1: only the SB3 *-transfer runs depend on the multiplier.
+    # K = 2 after K = 1: only the runs on SB3 source models depend on the multiplier.
     protocol = replace(TransferProtocol(**TINY), sb3_source_multiplier=2.0)
     out = tmp_path / "k2"
     donor = {p: p.read_bytes() for p in sorted(tiny_run.rglob("*")) if p.is_file()}
@@ -141,7 +143,7 @@ def test_reuse_from_another_folder_runs_only_what_the_new_setting_changes(
         f"{phase}-{m}-seed0-house{house}.json"
         for m in SB3_TRANSFER_METHODS
         for phase, house in (("source", -1), ("target", 0))
-    }
+    } | {f"target-{m}-seed0-house0.json" for m in SB3_ZERO_SHOT_METHODS}
     assert fresh == expected
     assert report.reused == len(list((tiny_run / "runs").glob("*.json"))) - len(expected)
     # The reused two-level source left its policy for a later resume in the new folder.
@@ -163,11 +165,13 @@ def test_reuse_from_another_folder_runs_only_what_the_new_setting_changes(
 def test_a_runs_inputs_are_what_it_reads():
     base = TransferProtocol(**TINY)
     other = replace(base, seeds=5, methods=("oracle",), sb3_source_multiplier=10.0)
-    for method in ("oracle", "two-level-transfer", "dqn"):
+    for method in ("oracle", "two-level-transfer", "two-level-zero-shot", "dqn"):
         task = RunTask(method, 0, 0, base, "p")
         assert run_inputs(task) == run_inputs(replace(task, protocol=other)), method
-    sb3 = RunTask("dqn-transfer", 0, 0, base, "p")
-    assert run_inputs(sb3) != run_inputs(replace(sb3, protocol=other))
+    # A run on an SB3 source model depends on that model's budget.
+    for method in ("dqn-transfer", "maskable-ppo-zero-shot"):
+        sb3 = RunTask(method, 0, 0, base, "p")
+        assert run_inputs(sb3) != run_inputs(replace(sb3, protocol=other)), method
     task = RunTask("oracle", 0, 0, base, "p")
     assert run_inputs(task) != run_inputs(replace(task, protocol=replace(base, target_episodes=3)))
 
@@ -198,9 +202,41 @@ def test_rounds_order_the_runs_by_what_they_need(tmp_path: Path):
     second = make_rounds(protocol, tmp_path, 1, source_steps={0: 10, 1: 7})
     budgets = {(t.method, t.seed): t.budget for t in second if t.phase == "source"}
     assert budgets[("dqn-transfer", 0)] == 25 and budgets[("ppo-transfer", 1)] == 18
-    assert {t.method for t in second if t.phase == "target"} == {"two-level-transfer"}
+    assert {t.method for t in second if t.phase == "target"} == {
+        "two-level-transfer",
+        "two-level-zero-shot",
+    }
     third = make_rounds(protocol, tmp_path, 2)
-    assert {t.method for t in third} == set(SB3_TRANSFER_METHODS)
+    assert {t.method for t in third} == set(SB3_TRANSFER_METHODS) | set(SB3_ZERO_SHOT_METHODS)
+
+
+def test_a_zero_shot_method_alone_gets_its_transfer_methods_source_run(tmp_path: Path):
+    protocol = TransferProtocol(
+        **{**TINY, "methods": ("maskable-ppo-zero-shot", "two-level-zero-shot")}
+    )
+    first = make_rounds(protocol, tmp_path, 0)
+    assert [(t.method, t.phase) for t in first] == [("two-level-transfer", "source")]
+    second = make_rounds(protocol, tmp_path, 1, source_steps={0: 10})
+    assert {(t.method, t.phase) for t in second} == {
+        ("maskable-ppo-transfer", "source"),
+        ("two-level-zero-shot", "target"),
+    }
+    third = make_rounds(protocol, tmp_path, 2)
+    assert {(t.method, t.phase) for t in third} == {("maskable-ppo-zero-shot", "target")}
+    # Without a zero-shot or transfer method, no source run at all.
+    fixed = TransferProtocol(**{**TINY, "methods": ("paper-policy",)})
+    assert not any(t.phase == "source" for t in make_rounds(fixed, tmp_path, 0))
+
+
+def test_zero_shot_runs_learn_nothing_on_the_target(tiny_run: Path):
+    rows = read_rows(tiny_run / "results.csv")
+    runs = _runs(rows)
+    # No source rows of their own: they use their transfer method's source run.
+    assert ("two-level-zero-shot", "source") not in runs
+    assert ("maskable-ppo-zero-shot", "source") not in runs
+    # Episode-budgeted like the fixed policies, not step-budgeted like SB3 learning.
+    for method in ZERO_SHOT_OF:
+        assert len(runs[(method, "target")]) == TINY["target_episodes"], method
 
 
 def test_targets_from_families_or_layout_files():
@@ -260,7 +296,11 @@ def test_target_runs_of_a_failed_source_are_reported_not_run(tmp_path: Path):
     ok = {m: {0} for m in BASELINE_OF}
     runnable, skipped = _skip(tasks, ok)
     assert {(t.method, t.seed) for t in runnable if t.phase == "target"} == {
-        ("two-level-transfer", 0)
+        ("two-level-transfer", 0),
+        ("two-level-zero-shot", 0),
     }
-    assert [r.task.seed for r in skipped] == [1]
-    assert skipped[0].error == "SourceFailed: no source run for seed 1"
+    assert {(r.task.method, r.task.seed) for r in skipped} == {
+        ("two-level-transfer", 1),
+        ("two-level-zero-shot", 1),
+    }
+    assert {r.error for r in skipped} == {"SourceFailed: no source run for seed 1"}

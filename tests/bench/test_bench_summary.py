@@ -88,6 +88,24 @@ def test_target_and_total_steps_charge_each_house_its_share_of_the_source():
     assert transfer.total_reward_ratio == pytest.approx((2 + 2) / (0 + 1))
 
 
+def test_a_zero_shot_method_is_charged_the_source_run_it_shares():
+    rows = (
+        run("transfer", 0, [1] * 2, [300, 100], house="src", phase="source")  # 400 steps
+        + run("transfer", 0, [1, 1], [4, 4], house="a")
+        + run("zero-shot", 0, [1, 1], [6, 6], house="a")
+    )
+    alone = {s.method: s for s in summarize(rows, threshold=1.0, window=2)}
+    assert alone["zero-shot"].source_behavior_steps.mean == 0
+    by = {
+        s.method: s
+        for s in summarize(rows, threshold=1.0, window=2, source_of={"zero-shot": "transfer"})
+    }
+    shot = by["zero-shot"]
+    assert shot.source_behavior_steps.mean == 400 == by["transfer"].source_behavior_steps.mean
+    assert shot.target_steps.mean == 12
+    assert shot.total_steps.mean == 12 + 400  # one target house carries all of it
+
+
 def test_ratios_when_a_learner_never_reaches_the_threshold():
     rows = run("scratch", 0, [0, 0], [1, 1]) + run("transfer", 0, [1, 1], [1, 1])
     scratch, transfer = summarize(rows, threshold=1.0, window=1, baselines=BASELINES)

@@ -13,7 +13,8 @@ are imported here only.
 from __future__ import annotations
 
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from dataclasses import replace
 from typing import Any
 
 import gymnasium
@@ -27,6 +28,7 @@ __all__ = [
     "load_sb3",
     "make_sb3",
     "rollout_steps",
+    "run_sb3_episodes",
     "train_sb3",
 ]
 
@@ -287,3 +289,40 @@ def fine_tune_sb3(
         raise ValueError(f"fine_tune_sb3: total_steps must be >= 1, got {total_steps}")
     model = load_sb3(algo, path, env, seed, total_steps=total_steps, **FINE_TUNE[algo])
     return model, _learn(model, total_steps, on_episode)
+
+
+def run_sb3_episodes(
+    model: Any,
+    env: gymnasium.Env,
+    episodes: int,
+    reset_seeds: Sequence[int] | None = None,
+    deterministic: bool = False,
+) -> list[EpisodeRecord]:
+    """Run ``model``'s policy on ``env`` for ``episodes`` episodes without learning.
+
+    Episode i resets with ``reset_seeds[i]`` (default i). MaskablePPO acts only
+    among ``env.action_masks()``. The policy is sampled by default: a situation of
+    the house recurs in several places, and the argmax of a fixed policy can loop
+    where its samples do not (as the sampled π_ab it is compared with). The samples
+    come from the model's generator, seeded by :func:`load_sb3`.
+    """
+    if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 0:
+        raise ValueError(f"run_sb3_episodes: episodes must be an int >= 0, got {episodes!r}")
+    if reset_seeds is not None and len(reset_seeds) < episodes:
+        raise ValueError(
+            f"run_sb3_episodes: {len(reset_seeds)} reset seeds for {episodes} episodes"
+        )
+    masked = isinstance(model, _algo_class("maskable_ppo"))
+    records = []
+    for i in range(episodes):
+        seed = int(reset_seeds[i]) if reset_seeds is not None else i
+        obs, info = env.reset(seed=seed)
+        total, terminated, truncated = 0.0, False, False
+        while not (terminated or truncated):
+            kwargs = {"action_masks": env.action_masks()} if masked else {}
+            action, _ = model.predict(obs, deterministic=deterministic, **kwargs)
+            obs, reward, terminated, truncated, info = env.step(int(action))
+            total += float(reward)
+        record = _record(i, total, info, bool(truncated and not terminated))
+        records.append(replace(record, seed=seed))
+    return records

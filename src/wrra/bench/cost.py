@@ -119,7 +119,7 @@ def project_cost(measured: Sequence[MethodCost], protocol: TransferProtocol) -> 
     if protocol.needs_source and source is not None:
         # Two-level SARSA's source runs set every source budget, so they run whenever
         # a transfer method does.
-        sources = [TRANSFER_METHOD, *(m for m in SB3_TRANSFER_METHODS if m in protocol.methods)]
+        sources = [TRANSFER_METHOD, *(m for m in protocol.sources if m != TRANSFER_METHOD)]
         for method in sources:
             c = by.get((method, "source"))
             if c is not None:

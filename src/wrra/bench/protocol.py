@@ -19,11 +19,18 @@ Every source and target house runs under one sensor-noise preset (``world_preset
 Runs are independent tasks (:class:`RunTask`) in three rounds, since later tasks need
 earlier outputs (:func:`make_rounds`): the two-level source runs and every run that
 needs no source; then the SB3 source runs (their budget is the two-level source's)
-and two-level transfer's target runs; then the SB3 transfer agents' target runs.
+and the target runs of two-level transfer and its zero-shot policy; then the SB3
+transfer and zero-shot agents' target runs.
+
+A ``*-zero-shot`` method is its ``*-transfer`` method without the target learning:
+the same source run (shared, not repeated), then the transferred policy acts for
+``target_episodes`` episodes on each target and learns nothing there. It measures
+what the source training alone is worth on unseen houses.
 """
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field, replace
@@ -31,7 +38,7 @@ from pathlib import Path
 from typing import Any
 
 from wrra.baselines.agents import OracleAgent, PolicyAgent, oracle_path_length, run_episodes
-from wrra.baselines.sb3_agents import fine_tune_sb3, train_sb3
+from wrra.baselines.sb3_agents import fine_tune_sb3, load_sb3, run_sb3_episodes, train_sb3
 from wrra.bench.schema import EpisodeRow, rows_from_records
 from wrra.envs.config import NOISE_PRESETS
 from wrra.envs.generator import FAMILIES, generate_layout
@@ -51,6 +58,9 @@ __all__ = [
     "METHOD_FAMILIES",
     "SB3_METHODS",
     "SB3_TRANSFER_METHODS",
+    "SB3_ZERO_SHOT_METHODS",
+    "SOURCE_OF",
+    "ZERO_SHOT_OF",
     "RunTask",
     "TransferProtocol",
     "make_rounds",
@@ -65,12 +75,16 @@ METHODS: tuple[str, ...] = (
     "ground-sarsa",
     "two-level-scratch",
     "two-level-transfer",
+    "two-level-zero-shot",
     "dqn",
     "dqn-transfer",
+    "dqn-zero-shot",
     "ppo",
     "ppo-transfer",
+    "ppo-zero-shot",
     "maskable-ppo",
     "maskable-ppo-transfer",
+    "maskable-ppo-zero-shot",
 )
 #: SB3 methods and their algorithm names.
 SB3_METHODS = {"dqn": "dqn", "ppo": "ppo", "maskable-ppo": "maskable_ppo"}
@@ -81,13 +95,26 @@ BASELINE_OF: dict[str, str] = {
     TRANSFER_METHOD: "two-level-scratch",
     **{f"{m}-transfer": m for m in SB3_METHODS},
 }
+#: Zero-shot methods: a transfer method's source training, then its policy acts on each
+#: target without learning there (π_ab alone, sampled; an SB3 network's stochastic
+#: policy), for the transferred policy's own worth.
+ZERO_SHOT_OF: dict[str, str] = {
+    "two-level-zero-shot": TRANSFER_METHOD,
+    **{f"{m}-zero-shot": f"{m}-transfer" for m in SB3_METHODS},
+}
+#: SB3 zero-shot methods and their algorithm names.
+SB3_ZERO_SHOT_METHODS = {
+    z: SB3_TRANSFER_METHODS[t] for z, t in ZERO_SHOT_OF.items() if t != TRANSFER_METHOD
+}
+#: Each method that needs a source run, and the method whose source run it uses.
+SOURCE_OF: dict[str, str] = {**{m: m for m in BASELINE_OF}, **ZERO_SHOT_OF}
 #: The plots' panels: methods that learn alike, read against the oracle and the paper.
 METHOD_FAMILIES: dict[str, tuple[str, ...]] = {
     "fixed policies": ("random", "paper-policy", "oracle"),
-    "SARSA": ("ground-sarsa", "two-level-scratch", "two-level-transfer"),
-    "DQN": ("dqn", "dqn-transfer"),
-    "PPO": ("ppo", "ppo-transfer"),
-    "MaskablePPO": ("maskable-ppo", "maskable-ppo-transfer"),
+    "SARSA": ("ground-sarsa", "two-level-scratch", "two-level-transfer", "two-level-zero-shot"),
+    "DQN": ("dqn", "dqn-transfer", "dqn-zero-shot"),
+    "PPO": ("ppo", "ppo-transfer", "ppo-zero-shot"),
+    "MaskablePPO": ("maskable-ppo", "maskable-ppo-transfer", "maskable-ppo-zero-shot"),
 }
 SOURCE_HOUSE = "source-family"
 _COUNTS = (
@@ -204,7 +231,13 @@ class TransferProtocol:
 
     @property
     def needs_source(self) -> bool:
-        return any(m in BASELINE_OF for m in self.methods)
+        return any(m in SOURCE_OF for m in self.methods)
+
+    @property
+    def sources(self) -> tuple[str, ...]:
+        """The methods whose source runs the chosen methods need, in :data:`METHODS` order."""
+        needed = {SOURCE_OF[m] for m in self.methods if m in SOURCE_OF}
+        return tuple(m for m in METHODS if m in needed)
 
 
 #: The settings :meth:`TransferProtocol.quick` changes: smaller budgets, and noise-free
@@ -277,23 +310,29 @@ def make_rounds(
                 RunTask(TRANSFER_METHOD, s, -1, protocol, policy_dir, "source") for s in seeds
             ]
         for method in protocol.methods:
-            if method not in BASELINE_OF:
+            if method not in SOURCE_OF:
                 tasks += targets(method)
         return tasks
     if round_index == 1:
         tasks = []
         steps = dict(source_steps or {})
-        for method in protocol.methods:
+        for method in protocol.sources:
             if method in SB3_TRANSFER_METHODS:
                 for s in seeds:
                     if s in steps:
                         budget = max(1, round(protocol.sb3_source_multiplier * steps[s]))
                         tasks.append(RunTask(method, s, -1, protocol, policy_dir, "source", budget))
-        if TRANSFER_METHOD in protocol.methods:
-            tasks += targets(TRANSFER_METHOD)
+        for method in protocol.methods:
+            if SOURCE_OF.get(method) == TRANSFER_METHOD:
+                tasks += targets(method)
         return tasks
     if round_index == 2:
-        return [t for m in protocol.methods if m in SB3_TRANSFER_METHODS for t in targets(m)]
+        return [
+            t
+            for m in protocol.methods
+            if SOURCE_OF.get(m) in SB3_TRANSFER_METHODS
+            for t in targets(m)
+        ]
     raise ValueError(f"make_rounds: round_index must be 0, 1 or 2, got {round_index!r}")
 
 
@@ -389,6 +428,11 @@ def _target_rows(task: RunTask) -> list[EpisodeRow]:
         _, records = fine_tune_sb3(
             SB3_TRANSFER_METHODS[method], model_path, FlatFeatures(env), p.sb3_steps, task.seed
         )
+    elif method in SB3_ZERO_SHOT_METHODS:
+        (model_path,) = source_outputs(replace(task, method=SOURCE_OF[method], phase="source"))
+        flat = FlatFeatures(env)
+        model = load_sb3(SB3_ZERO_SHOT_METHODS[method], model_path, flat, task.seed)
+        records = run_sb3_episodes(model, flat, p.target_episodes, reset_seeds=seeds)
     elif method in ("random", "paper-policy", "oracle"):
         if method == "oracle":
             agent: Any = OracleAgent()
@@ -396,6 +440,12 @@ def _target_rows(task: RunTask) -> list[EpisodeRow]:
             policy = RandomPolicy() if method == "random" else PaperPolicy()
             agent = PolicyAgent(policy, seed=task.seed)
         records = run_episodes(env, agent, p.target_episodes, reset_seeds=seeds)
+    elif method == "two-level-zero-shot":
+        # π_ab alone: the abstract level always acts and keeps the transferred π_0.
+        alone = _sarsa_config(p, task.seed, kappa=math.inf, transfer_kappa=math.inf)
+        paths = source_outputs(replace(task, method=TRANSFER_METHOD, phase="source"))
+        zero = TwoLevelSarsa.from_transfer(alone, *paths, vocabulary=NAVIGATION)
+        records = zero.evaluate(env, p.target_episodes, greedy=False, reset_seeds=seeds)
     else:
         if method == TRANSFER_METHOD:
             paths = source_outputs(replace(task, phase="source"))

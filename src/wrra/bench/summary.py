@@ -166,6 +166,7 @@ def summarize(
     baselines: Mapping[str, str] | None = None,
     measure: str = "success",
     confidence: float = 0.95,
+    source_of: Mapping[str, str] | None = None,
 ) -> list[MethodSummary]:
     """Summarise each method over its target-phase rows, in order of first appearance.
 
@@ -180,6 +181,9 @@ def summarize(
             jumpstart and ratios are against it). A baseline without rows gives None.
         measure: the performance measure, ``"success"`` or ``"spl"``.
         confidence: the level of every interval over seeds.
+        source_of: for a method whose source run another method's rows hold (a
+            zero-shot method on its transfer method's training), that method: its
+            source steps count for both.
 
     Raises:
         ResultsFormatError: a run repeats an episode number.
@@ -193,8 +197,14 @@ def summarize(
         if not isinstance(row, EpisodeRow):
             raise TypeError(f"summarize: got a {type(row).__name__}, not an EpisodeRow")
         by_method.setdefault(row.method, {"source": [], "target": []})[row.phase].append(row)
+    source_of = dict(source_of or {})
+
+    def source_rows(method: str) -> list[EpisodeRow]:
+        owner = by_method.get(source_of.get(method, method))
+        return owner["source"] if owner else []
+
     prepared = {
-        m: _prepare(p["target"], p["source"], score, threshold, window, first)
+        m: _prepare(p["target"], source_rows(m), score, threshold, window, first)
         for m, p in by_method.items()
         if p["target"]
     }

@@ -27,6 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from wrra.bench.cost import cost_by_method, cost_markdown, project_cost
+from wrra.bench.families import family_figures, family_markdown, family_of
 from wrra.bench.files import json_text, read_results_json, write_results
 from wrra.bench.plots import plot_curves
 from wrra.bench.protocol import (
@@ -35,7 +36,10 @@ from wrra.bench.protocol import (
     METHODS,
     SB3_METHODS,
     SB3_TRANSFER_METHODS,
+    SB3_ZERO_SHOT_METHODS,
+    SOURCE_OF,
     TRANSFER_METHOD,
+    ZERO_SHOT_OF,
     RunTask,
     TransferProtocol,
     make_rounds,
@@ -102,8 +106,8 @@ _NOT_INPUTS = ("methods", "seeds")
 def run_inputs(task: RunTask) -> dict[str, Any]:
     """The settings a run depends on: its protocol without the method list and the
     number of seeds (a run is one method and one seed, whatever the others are) and,
-    except for an SB3 ``*-transfer`` method, without the SB3 source multiplier (no
-    other method reads it)."""
+    except for a method on an SB3 source run (``*-transfer``, ``*-zero-shot``), without
+    the SB3 source multiplier (no other method reads it)."""
     return _saved_inputs({"protocol": _plain(task.protocol.to_dict())}, task)
 
 
@@ -111,7 +115,7 @@ def _saved_inputs(settings: Mapping[str, Any], task: RunTask) -> dict[str, Any]:
     saved = dict(settings.get("protocol") or {})
     for name in _NOT_INPUTS:
         saved.pop(name, None)
-    if task.method not in SB3_TRANSFER_METHODS:
+    if SOURCE_OF.get(task.method) not in SB3_TRANSFER_METHODS:
         saved.pop("sb3_source_multiplier", None)
     return saved
 
@@ -213,7 +217,8 @@ def _skip(tasks: Sequence[RunTask], ok_seeds: Mapping[str, set[int]]) -> tuple[l
     method whose seed has no source run (its source failed)."""
     runnable, skipped = [], []
     for t in tasks:
-        if t.phase == "target" and t.method in BASELINE_OF and t.seed not in ok_seeds[t.method]:
+        source = SOURCE_OF.get(t.method)
+        if t.phase == "target" and source is not None and t.seed not in ok_seeds[source]:
             skipped.append(TaskResult(t, (), f"SourceFailed: no source run for seed {t.seed}"))
         else:
             runnable.append(t)
@@ -248,7 +253,7 @@ def _goal_lines(summaries: Sequence[MethodSummary], multiplier: float) -> list[s
     if transfer is None:
         return [*lines, "- two-level-transfer did not run: no goal to check."]
     sb3_transfer = [by[m] for m in SB3_TRANSFER_METHODS if m in by]
-    sb3_any = sb3_transfer + [by[m] for m in SB3_METHODS if m in by]
+    sb3_any = sb3_transfer + [by[m] for m in (*SB3_METHODS, *SB3_ZERO_SHOT_METHODS) if m in by]
     if sb3_transfer:
         best = min(sb3_transfer, key=_best_by("target_steps"))
         lines.append(
@@ -267,12 +272,33 @@ def _goal_lines(summaries: Sequence[MethodSummary], multiplier: float) -> list[s
     lines.append(f"- SPL of the transferred policy: {transfer.spl.format()}")
     if "paper-policy" in by:
         lines.append(f"- SPL of the paper's hand-written policy: {by['paper-policy'].spl.format()}")
+    zero = by.get("two-level-zero-shot")
+    if zero is not None:
+        lines.append(
+            "- π_ab alone (two-level-zero-shot), success / SPL: "
+            f"{zero.success_rate.format()} / {zero.spl.format()}"
+        )
     lines.append(
         f"- first-episode success of two-level-transfer: {transfer.first_success.format()}"
     )
     if transfer.jumpstart is not None:
         lines.append(f"- jumpstart over {transfer.baseline}: {transfer.jumpstart.format()}")
     return lines
+
+
+def _family_lines(rows: Sequence[EpisodeRow], protocol: TransferProtocol) -> list[str]:
+    """The per-family table (:mod:`wrra.bench.families`), in the order of the methods."""
+    figures = family_figures(
+        rows,
+        lambda house: family_of(house, protocol.target_families),
+        episodes=protocol.target_episodes,
+        window=protocol.window,
+    )
+    rank = {m: i for i, m in enumerate(METHODS)}
+    figures.sort(key=lambda f: rank.get(f.method, len(rank)))
+    if not figures:
+        return []
+    return ["", "## Per family", "", family_markdown(figures, protocol.window)]
 
 
 def _offsets(rows: Sequence[EpisodeRow], houses: int) -> dict[tuple[str, int], float]:
@@ -282,12 +308,25 @@ def _offsets(rows: Sequence[EpisodeRow], houses: int) -> dict[tuple[str, int], f
         if row.phase == "source":
             key = (row.method, row.seed)
             offsets[key] = offsets.get(key, 0.0) + row.behaviors / houses
+    # A zero-shot method carries its transfer method's source cost.
+    for (method, seed), offset in list(offsets.items()):
+        for zero_shot, source in ZERO_SHOT_OF.items():
+            if source == method:
+                offsets[(zero_shot, seed)] = offset
     return offsets
 
 
-#: The full benchmark with ten times the SB3 source budget: the transfer methods only,
-#: since nothing else depends on the multiplier.
-K10_METHODS = ("two-level-transfer", "dqn-transfer", "ppo-transfer", "maskable-ppo-transfer")
+#: The full benchmark with ten times the SB3 source budget: the methods on an SB3
+#: source run, since nothing else depends on the multiplier, and two-level transfer.
+K10_METHODS = (
+    "two-level-transfer",
+    "dqn-transfer",
+    "dqn-zero-shot",
+    "ppo-transfer",
+    "ppo-zero-shot",
+    "maskable-ppo-transfer",
+    "maskable-ppo-zero-shot",
+)
 
 
 def _cost_lines(results: Sequence[TaskResult], protocol: TransferProtocol, jobs: int) -> list[str]:
@@ -368,7 +407,7 @@ def run_transfer_benchmark(
     # SB3 source runs exist only for seeds whose two-level source run succeeded.
     steps = _source_steps(results, TRANSFER_METHOD)
     for round_index in (1, 2):
-        ok = {m: set(_source_steps(results, m)) for m in BASELINE_OF}
+        ok = {m: set(_source_steps(results, m)) for m in set(SOURCE_OF.values())}
         runnable, skipped = _skip(make_rounds(protocol, policies, round_index, steps), ok)
         results += _run_round(runnable, out, resume, reused, **kw) + skipped
     reused_ids = {id(r) for r in reused}
@@ -383,6 +422,7 @@ def run_transfer_benchmark(
         window=protocol.window,
         first=1,
         baselines=BASELINE_OF,
+        source_of=SOURCE_OF,
     )
     summaries.sort(key=lambda s: METHODS.index(s.method) if s.method in METHODS else len(METHODS))
     if rows:
@@ -404,6 +444,7 @@ def run_transfer_benchmark(
     # Dispatch overhead and idle workers: the wall clock the runs did not fill.
     idle = max(0.0, (elapsed - harness) * max(1, jobs) - agent_seconds)
     lines = _goal_lines(summaries, protocol.sb3_source_multiplier)
+    lines += _family_lines(rows, protocol)
     lines += [
         "",
         "## Cost",
