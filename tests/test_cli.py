@@ -90,7 +90,12 @@ def test_transfer_command_compares_transfer_with_scratch_on_a_users_house(tmp_pa
     assert (out / "curves.png").exists()
     settings, rows = read_results_json(out / "results.json")
     assert {r.house for r in rows if r.phase == "target"} == {"my-flat"}
-    assert {r.method for r in rows} == {"two-level-scratch", "two-level-transfer"}
+    assert {r.method for r in rows} == {
+        "two-level-scratch",
+        "two-level-transfer",
+        "two-level-zero-shot",
+    }
+    assert "| my-flat | two-level-zero-shot |" in text  # a user's house: its own row group
     assert settings["world_preset"] == "ideal"
     assert settings["target_layouts"] == [str(path)]
 

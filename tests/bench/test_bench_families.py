@@ -9,7 +9,7 @@ from _rows import row
 from hypothesis import given
 from hypothesis import strategies as st
 
-from wrra.bench.families import LAYOUTS, family_figures, family_markdown, family_of
+from wrra.bench.families import family_figures, family_markdown, family_of
 
 FAMILIES = ("eval", "large")
 
@@ -75,12 +75,12 @@ def test_source_rows_and_missing_first_episodes_do_not_count():
     assert f.houses == 2
 
 
-def test_family_of_names_generated_houses_and_groups_the_rest():
+def test_family_of_names_generated_houses_and_keeps_other_houses_apart():
     assert family_of("eval-12", FAMILIES) == "eval"
     assert family_of("large-0", FAMILIES) == "large"
-    assert family_of("grid-0", FAMILIES) == LAYOUTS  # not a target family of this run
-    assert family_of("my-house", FAMILIES) == LAYOUTS
-    assert family_of("eval", FAMILIES) == LAYOUTS
+    assert family_of("grid-0", FAMILIES) == "grid-0"  # not a target family of this run
+    assert family_of("my-house", FAMILIES) == "my-house"
+    assert family_of("eval", FAMILIES) == "eval"
 
 
 @given(st.lists(st.booleans(), min_size=1, max_size=30), st.integers(1, 6))

@@ -32,18 +32,16 @@ from wrra.markdown import markdown_table
 
 __all__ = ["FamilyFigures", "family_figures", "family_markdown", "family_of"]
 
-#: The group of target houses that are a user's own layout files.
-LAYOUTS = "layouts"
-
 
 def family_of(house: str, families: Sequence[str]) -> str:
-    """The family of a generated house named ``"<family>-<index>"``, else :data:`LAYOUTS`.
+    """The family of a generated house named ``"<family>-<index>"``; any other house
+    (a user's own layout file) is a group of its own, under its name.
 
     >>> family_of("large-3", ("eval", "large")), family_of("ranch", ("eval",))
-    ('large', 'layouts')
+    ('large', 'ranch')
     """
     family, _, index = house.rpartition("-")
-    return family if family in families and index.isdigit() else LAYOUTS
+    return family if family in families and index.isdigit() else house
 
 
 @dataclass(frozen=True)

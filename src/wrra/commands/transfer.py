@@ -1,8 +1,9 @@
 """``wrra transfer``: learn on source houses, transfer π_ab, learn on unseen houses,
-and compare with learning from scratch on the same targets and seeds.
+and compare with learning from scratch and with π_ab alone (no target learning) on
+the same targets and seeds.
 
 The options and their defaults are the transfer benchmark's
-(:class:`~wrra.bench.protocol.TransferProtocol`), with two methods only.
+(:class:`~wrra.bench.protocol.TransferProtocol`), with these three methods only.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from wrra.commands.bench import (
 )
 
 #: The methods this command compares.
-METHODS = ("two-level-scratch", "two-level-transfer")
+METHODS = ("two-level-scratch", "two-level-transfer", "two-level-zero-shot")
 
 
 def _base() -> TransferProtocol:
