@@ -42,6 +42,8 @@ def test_figures_split_by_family_and_read_the_same_episodes_of_every_run():
     assert m_eval.success.mean == pytest.approx(0.75)
     assert m_eval.first_success.mean == 1.0
     assert m_eval.late_spl.mean == pytest.approx(0.5)  # episodes 3-4 both succeeded
+    assert m_eval.late_success.mean == 1.0
+    assert figures[("m", "large")].late_success.mean == 1.0
     assert m_eval.late == (3, 4)
     assert m_eval.worst_window_success == pytest.approx(0.5)  # episodes 1-2
     assert figures[("m", "large")].worst_window_success == 0.0
@@ -99,7 +101,7 @@ def test_markdown_has_a_row_per_method_and_family_and_names_the_late_episodes():
     rows = _run("m", 0, "eval-0", [1, 1, 1]) + _run("m", 0, "large-0", [0, 1, 1])
     text = family_markdown(family_figures(rows, _group, episodes=3, window=1, late=2), window=1)
     lines = [line for line in text.splitlines() if line.startswith("| ")]
-    assert lines[0].split(" | ")[6] == "SPL, episodes 2–3"
+    assert lines[0].split(" | ")[6:8] == ["success, episodes 2–3", "SPL, episodes 2–3"]
     assert [line.split(" | ")[0:2] for line in lines[1:]] == [["| eval", "m"], ["| large", "m"]]
     assert family_markdown([]) == ""
 

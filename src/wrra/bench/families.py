@@ -6,14 +6,14 @@ transfer goals are stated in (DESIGN.md section 5):
 
 - success and SPL over a run's first ``episodes`` episodes;
 - first-episode success (zero-shot, for a method that learns on the target);
-- SPL of the last ``late`` of those episodes (episodes 21–30 of 30);
+- success and SPL of the last ``late`` of those episodes (episodes 21–30 of 30);
 - the worst success over consecutive, non-overlapping windows of ``window``
   episodes (1–5, 6–10, …): whether learning ever makes the robot worse than it
   started.
 
 Every method is read over the same episodes 1..``episodes`` of each run: an SB3
 agent learns for a budget of steps and runs more episodes, and its later ones do
-not count here. Success, SPL, first-episode success and late SPL are means over
+not count here. Success, SPL, first-episode success and the late ones are means over
 seeds of each seed's mean over houses, ± a Student-t half-width (scipy.stats); the
 worst window is the minimum over windows of the mean over all runs.
 """
@@ -54,6 +54,7 @@ class FamilyFigures:
     success: Estimate
     spl: Estimate
     first_success: Estimate
+    late_success: Estimate
     late_spl: Estimate
     worst_window_success: float
     late: tuple[int, int]
@@ -118,6 +119,10 @@ def family_figures(
         if isinstance(v, bool) or not isinstance(v, int) or v < 1:
             raise ValueError(f"family_figures: {name} must be an int >= 1, got {v!r}")
     late = min(late, episodes)
+
+    def _late(run: list[EpisodeRow]) -> list[EpisodeRow]:
+        return [r for r in run if r.episode >= episodes - late]
+
     grouped: dict[tuple[str, str], dict[tuple[int, str], list[EpisodeRow]]] = {}
     for row in rows:
         if row.phase != "target" or not 0 <= row.episode < episodes:
@@ -140,11 +145,10 @@ def family_figures(
                     success=_over_seeds(runs, lambda run: _mean(run, "success"), confidence),
                     spl=_over_seeds(runs, lambda run: _mean(run, "spl"), confidence),
                     first_success=_over_seeds(runs, _first_success, confidence),
-                    late_spl=_over_seeds(
-                        runs,
-                        lambda run: _mean([r for r in run if r.episode >= episodes - late], "spl"),
-                        confidence,
+                    late_success=_over_seeds(
+                        runs, lambda run: _mean(_late(run), "success"), confidence
                     ),
+                    late_spl=_over_seeds(runs, lambda run: _mean(_late(run), "spl"), confidence),
                     worst_window_success=_worst_window(runs.values(), episodes, window),
                     late=(episodes - late + 1, episodes),
                 )
@@ -165,6 +169,7 @@ def family_markdown(figures: Sequence[FamilyFigures], window: int = 5) -> str:
         "success",
         "SPL",
         "first-episode success",
+        f"success, episodes {lo}–{hi}",
         f"SPL, episodes {lo}–{hi}",
         f"worst {window}-episode success",
     ]
@@ -176,6 +181,7 @@ def family_markdown(figures: Sequence[FamilyFigures], window: int = 5) -> str:
             f.success.format(),
             f.spl.format(),
             f.first_success.format(),
+            f.late_success.format(),
             f.late_spl.format(),
             "n/a" if math.isnan(f.worst_window_success) else f"{f.worst_window_success:.2f}",
         ]
