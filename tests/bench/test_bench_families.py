@@ -40,7 +40,7 @@ def test_figures_split_by_family_and_read_the_same_episodes_of_every_run():
     assert figures[("sb3", "eval")].success.mean == 1.0
     m_eval = figures[("m", "eval")]
     assert m_eval.success.mean == pytest.approx(0.75)
-    assert m_eval.first_success.mean == 1.0
+    assert m_eval.first_success.mean == 1.0 and m_eval.first_spl.mean == 0.5
     assert m_eval.late_spl.mean == pytest.approx(0.5)  # episodes 3-4 both succeeded
     assert m_eval.late_success.mean == 1.0
     assert figures[("m", "large")].late_success.mean == 1.0

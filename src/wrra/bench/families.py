@@ -5,7 +5,7 @@ grid``) pools them in its main table; this one splits them, with the figures the
 transfer goals are stated in (DESIGN.md section 5):
 
 - success and SPL over a run's first ``episodes`` episodes;
-- first-episode success (zero-shot, for a method that learns on the target);
+- first-episode success and SPL (zero-shot, for a method that learns on the target);
 - success and SPL of the last ``late`` of those episodes (episodes 21–30 of 30);
 - the worst success over consecutive, non-overlapping windows of ``window``
   episodes (1–5, 6–10, …): whether learning ever makes the robot worse than it
@@ -54,6 +54,7 @@ class FamilyFigures:
     success: Estimate
     spl: Estimate
     first_success: Estimate
+    first_spl: Estimate
     late_success: Estimate
     late_spl: Estimate
     worst_window_success: float
@@ -80,8 +81,11 @@ def _mean(rows: Sequence[EpisodeRow], attr: str) -> float:
     return float(np.mean([float(getattr(r, attr)) for r in rows])) if rows else math.nan
 
 
-def _first_success(run: Sequence[EpisodeRow]) -> float:
-    return float(run[0].success) if run[0].episode == 0 else math.nan
+def _first(attr: str) -> Callable[[Sequence[EpisodeRow]], float]:
+    def first(run: Sequence[EpisodeRow]) -> float:
+        return float(getattr(run[0], attr)) if run[0].episode == 0 else math.nan
+
+    return first
 
 
 def _worst_window(runs: Iterable[list[EpisodeRow]], episodes: int, window: int) -> float:
@@ -144,7 +148,8 @@ def family_figures(
                     houses=len({house for _, house in runs}),
                     success=_over_seeds(runs, lambda run: _mean(run, "success"), confidence),
                     spl=_over_seeds(runs, lambda run: _mean(run, "spl"), confidence),
-                    first_success=_over_seeds(runs, _first_success, confidence),
+                    first_success=_over_seeds(runs, _first("success"), confidence),
+                    first_spl=_over_seeds(runs, _first("spl"), confidence),
                     late_success=_over_seeds(
                         runs, lambda run: _mean(_late(run), "success"), confidence
                     ),
@@ -168,7 +173,7 @@ def family_markdown(figures: Sequence[FamilyFigures], window: int = 5) -> str:
         "houses",
         "success",
         "SPL",
-        "first-episode success",
+        "first-episode success / SPL",
         f"success, episodes {lo}–{hi}",
         f"SPL, episodes {lo}–{hi}",
         f"worst {window}-episode success",
@@ -180,7 +185,7 @@ def family_markdown(figures: Sequence[FamilyFigures], window: int = 5) -> str:
             f.houses,
             f.success.format(),
             f.spl.format(),
-            f.first_success.format(),
+            f"{f.first_success.format()} / {f.first_spl.format()}",
             f.late_success.format(),
             f.late_spl.format(),
             "n/a" if math.isnan(f.worst_window_success) else f"{f.worst_window_success:.2f}",
