@@ -295,7 +295,11 @@ def _family_lines(rows: Sequence[EpisodeRow], protocol: TransferProtocol) -> lis
         window=protocol.window,
     )
     rank = {m: i for i, m in enumerate(METHODS)}
-    figures.sort(key=lambda f: rank.get(f.method, len(rank)))
+    families = {f: i for i, f in enumerate(protocol.target_families)}
+    # Families in the protocol's order (a user's houses after them), then methods.
+    figures.sort(
+        key=lambda f: (families.get(f.family, len(families)), rank.get(f.method, len(rank)))
+    )
     if not figures:
         return []
     return ["", "## Per family", "", family_markdown(figures, protocol.window)]
