@@ -77,6 +77,14 @@ def test_source_rows_and_missing_first_episodes_do_not_count():
     assert f.houses == 2
 
 
+def test_windows_count_episodes_by_number_not_by_position():
+    # Episode 0 is missing: the first window (episodes 0-1) holds only episode 1's
+    # failure; read by position it would pair that failure with episode 2's success.
+    rows = [row("m", 0, "eval-0", e, s) for e, s in ((1, False), (2, True), (3, True))]
+    (f,) = family_figures(rows, _group, episodes=4, window=2)
+    assert f.worst_window_success == 0.0
+
+
 def test_family_of_names_generated_houses_and_keeps_other_houses_apart():
     assert family_of("eval-12", FAMILIES) == "eval"
     assert family_of("large-0", FAMILIES) == "large"

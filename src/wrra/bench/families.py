@@ -28,6 +28,7 @@ import numpy as np
 
 from wrra.bench.metrics import Estimate, mean_ci
 from wrra.bench.schema import EpisodeRow
+from wrra.bench.summary import per_seed_means
 from wrra.markdown import markdown_table
 
 __all__ = ["FamilyFigures", "family_figures", "family_markdown", "family_of"]
@@ -67,14 +68,12 @@ def _over_seeds(
     value: Callable[[list[EpisodeRow]], float],
     confidence: float,
 ) -> Estimate:
-    by_seed: dict[int, list[float]] = {}
-    for (seed, _house), run in runs.items():
-        v = value(run)
-        if not math.isnan(v):
-            by_seed.setdefault(seed, []).append(v)
-    if not by_seed:
+    """Mean over seeds of each seed's mean over its houses; a run without the
+    value (``nan``: e.g. no first episode) is left out."""
+    values = {k: v for k, run in runs.items() if not math.isnan(v := value(run))}
+    if not values:
         return Estimate(math.nan, math.nan, 0, confidence)
-    return mean_ci([float(np.mean(v)) for _, v in sorted(by_seed.items())], confidence)
+    return mean_ci(list(per_seed_means(values).values()), confidence)
 
 
 def _mean(rows: Sequence[EpisodeRow], attr: str) -> float:
@@ -89,9 +88,13 @@ def _first(attr: str) -> Callable[[Sequence[EpisodeRow]], float]:
 
 
 def _worst_window(runs: Iterable[list[EpisodeRow]], episodes: int, window: int) -> float:
+    runs = list(runs)
     means = []
     for start in range(0, episodes - window + 1, window):
-        values = [float(r.success) for run in runs for r in run[start : start + window]]
+        # By episode number, not position: a run missing an episode keeps its windows.
+        values = [
+            float(r.success) for run in runs for r in run if start <= r.episode < start + window
+        ]
         if values:
             means.append(float(np.mean(values)))
     return min(means) if means else math.nan
@@ -113,7 +116,8 @@ def family_figures(
         group_of: the family of a house name (e.g. :func:`family_of`).
         episodes: the episodes of each run read (the tabular methods' target episodes).
         window: the success windows' length.
-        late: how many final episodes of the ``episodes`` the late SPL is over.
+        late: how many final episodes of the ``episodes`` the late success and SPL
+            are over.
         confidence: the level of the intervals over seeds.
 
     Raises:

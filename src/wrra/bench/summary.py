@@ -41,7 +41,14 @@ from wrra.bench.schema import EpisodeRow, ResultsFormatError
 from wrra.files import atomic_write_text
 from wrra.markdown import markdown_table
 
-__all__ = ["MEASURES", "MethodSummary", "summarize", "summary_markdown", "write_summary_md"]
+__all__ = [
+    "MEASURES",
+    "MethodSummary",
+    "per_seed_means",
+    "summarize",
+    "summary_markdown",
+    "write_summary_md",
+]
 
 
 @dataclass(frozen=True)
@@ -122,8 +129,9 @@ def _runs(rows: Iterable[EpisodeRow]) -> _Runs:
     return runs
 
 
-def _per_seed(values: Mapping[_RunKey, float]) -> dict[int, float]:
-    """Mean over a seed's houses (infinite if any house is)."""
+def per_seed_means(values: Mapping[tuple[int, str], float]) -> dict[int, float]:
+    """Each seed's mean over its houses, from one value per (seed, house) run
+    (infinite if any house is)."""
     grouped: dict[int, list[float]] = {}
     for (seed, _house), value in values.items():
         grouped.setdefault(seed, []).append(value)
@@ -144,10 +152,10 @@ def _prepare(
     target: list[EpisodeRow], source: list[EpisodeRow], score, threshold, window, first
 ) -> _Method:
     runs = _runs(target)
-    firsts = _per_seed(
+    firsts = per_seed_means(
         {k: float(np.mean([score(r) for r in run[:first]])) for k, run in runs.items()}
     )
-    steps = _per_seed(
+    steps = per_seed_means(
         {
             k: time_to_threshold(
                 [r.behavior_steps for r in run], [score(r) for r in run], threshold, window
@@ -254,7 +262,7 @@ def _summarize_method(
         means = {
             k: float(np.mean([getattr(r, attr) for r in run])) for k, run in data.target.items()
         }
-        return over_seeds(_per_seed(means))
+        return over_seeds(per_seed_means(means))
 
     source_steps = {s: 0.0 for s in seeds}
     source_ticks = {s: 0.0 for s in seeds}
@@ -273,7 +281,7 @@ def _summarize_method(
             float(np.mean(list(data.target_steps.values()))),
         )
         reward = _total_reward(data, base, score)
-    asymptote = _per_seed(
+    asymptote = per_seed_means(
         {
             k: asymptotic_performance([score(r) for r in run], settings["window"])
             for k, run in data.target.items()

@@ -314,22 +314,15 @@ def _offsets(rows: Sequence[EpisodeRow], houses: int) -> dict[tuple[str, int], f
             offsets[key] = offsets.get(key, 0.0) + row.behaviors / houses
     # A zero-shot method carries its transfer method's source cost.
     for (method, seed), offset in list(offsets.items()):
-        for zero_shot, source in ZERO_SHOT_OF.items():
-            if source == method:
-                offsets[(zero_shot, seed)] = offset
+        offsets.update({(z, seed): offset for z, src in ZERO_SHOT_OF.items() if src == method})
     return offsets
 
 
 #: The full benchmark with ten times the SB3 source budget: the methods on an SB3
 #: source run, since nothing else depends on the multiplier, and two-level transfer.
 K10_METHODS = (
-    "two-level-transfer",
-    "dqn-transfer",
-    "dqn-zero-shot",
-    "ppo-transfer",
-    "ppo-zero-shot",
-    "maskable-ppo-transfer",
-    "maskable-ppo-zero-shot",
+    TRANSFER_METHOD,
+    *(m for m in METHODS if SOURCE_OF.get(m) in SB3_TRANSFER_METHODS),
 )
 
 
