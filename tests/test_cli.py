@@ -287,3 +287,28 @@ def test_command_modules_import_command_error_from_errors():
         tree = ast.parse((folder / f"{name}.py").read_text(encoding="utf-8"))
         sources = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
         assert "wrra.cli" not in sources, name
+
+
+@pytest.mark.parametrize("family", ["stress", "large", "grid"])
+def test_train_and_evaluate_take_every_family_and_a_noise_preset(family):
+    import argparse
+
+    from wrra.commands._env_args import add_env_arguments, make_env
+    from wrra.envs.config import WorldConfig
+
+    parser = argparse.ArgumentParser()
+    add_env_arguments(parser, default_family=None)
+    args = parser.parse_args(["--family", family, "--houses", "2", "--world-preset", "realistic"])
+    env = make_env(args)
+    assert env.family == family
+    assert env.world_config == WorldConfig.preset("realistic")
+    env.reset(seed=0)
+    assert env.layout.name.startswith(f"{family}-")
+    default = make_env(parser.parse_args(["--family", family]))
+    assert default.world_config == WorldConfig.preset("ideal")
+
+
+def test_an_unknown_noise_preset_is_refused_by_the_parser():
+    proc = wrra("evaluate", "--policy", "p.json", "--world-preset", "foggy")
+    assert proc.returncode == 2
+    assert "--world-preset" in proc.stderr and "foggy" in proc.stderr

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 
 from wrra.commands._checks import positive_int
+from wrra.envs.config import NOISE_PRESETS
+from wrra.envs.generator import FAMILIES
 from wrra.envs.house_env import HouseEnv
 from wrra.errors import CommandError, WrraError
 
@@ -16,13 +18,21 @@ def add_env_arguments(parser: argparse.ArgumentParser, default_family: str | Non
     where.add_argument("--layout", metavar="PRESET|FILE", help="a preset name or a layout JSON")
     where.add_argument(
         "--family",
-        choices=("train", "eval"),
+        choices=FAMILIES,
         default=None,
         help=f"generated houses of a family (default: {default_family or 'the paper house'})",
     )
     parser.add_argument("--houses", type=positive_int, help="with --family: use its first K houses")
     parser.add_argument("--target", metavar="CLASS", help="target room class (e.g. Kitchen)")
     parser.add_argument("--max-behaviors", type=positive_int, default=60, help="truncation (60)")
+    parser.add_argument(
+        "--world-preset",
+        choices=tuple(NOISE_PRESETS),
+        default="ideal",
+        metavar="PRESET",
+        help="sensor-noise preset: " + ", ".join(NOISE_PRESETS) + " (ideal; the transfer "
+        "benchmark runs realistic)",
+    )
     parser.set_defaults(_default_family=default_family)
 
 
@@ -47,6 +57,7 @@ def make_env(args: argparse.Namespace) -> HouseEnv:
             houses=args.houses,
             target=args.target,
             max_behaviors=args.max_behaviors,
+            world_config=args.world_preset,
         )
     except (WrraError, ValueError, OSError) as exc:
         raise CommandError(str(exc).splitlines()[0] if str(exc) else repr(exc)) from exc
