@@ -233,3 +233,18 @@ def test_a_stress_room_that_can_hold_nothing_is_drawn_again(kb):
     door = Door("d1", ("bathroom1", "hallway1"), (0.5, 0.0), MIN_DOOR_WIDTH)
     with pytest.raises(RetryDraw):
         furnish_to_the_limits(np.random.default_rng(0), room, [door], kb)
+
+
+@pytest.mark.parametrize("family", ["train", "stress"])
+def test_a_house_drawn_again_with_the_shipped_kb_is_the_same_house(family):
+    first = generate_layout(11, family=family)
+    assert generate_layout(11, family=family) is first  # drawn once, not every reset
+    assert generate_layout(11, family=family, kb=OmicsKB.load()) == first
+    assert generate_layout(12, family=family) != first
+
+
+def test_a_bad_seed_is_still_refused_with_the_shipped_kb():
+    with pytest.raises(LayoutError):
+        generate_layout(-1, family="train")
+    with pytest.raises(LayoutError):
+        generate_layout(1, family="nowhere")

@@ -43,6 +43,7 @@ families ever share a house.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Iterator
 
@@ -150,7 +151,19 @@ def generate_layout(
     Raises:
         LayoutError: an unknown family, a negative seed or a room count out of range.
     """
-    kb = default_kb() if kb is None else kb
+    if kb is None and isinstance(seed, int) and isinstance(family, str):
+        # Envs over a family draw a house every reset; the shipped KB gives the same
+        # house for the same arguments, so it is drawn and validated once.
+        return _generate_with_shipped_kb(seed, family, rooms)
+    return _generate(seed, family, rooms, default_kb() if kb is None else kb)
+
+
+@functools.lru_cache(maxsize=256)
+def _generate_with_shipped_kb(seed: int, family: str, rooms: int | None) -> HouseLayout:
+    return _generate(seed, family, rooms, default_kb())
+
+
+def _generate(seed: int, family: str, rooms: int | None, kb: ConceptSource) -> HouseLayout:
     name = ""
     for layout in _draws(seed, family, rooms, kb):
         name = layout.name
