@@ -312,3 +312,17 @@ def test_an_unknown_noise_preset_is_refused_by_the_parser():
     proc = wrra("evaluate", "--policy", "p.json", "--world-preset", "foggy")
     assert proc.returncode == 2
     assert "--world-preset" in proc.stderr and "foggy" in proc.stderr
+
+
+def test_a_reader_that_stops_early_gets_no_traceback():
+    # ``wrra … | head``: the reader closes the pipe before the command prints.
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "wrra.cli", "layout", "validate", "paper"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    proc.stdout.close()
+    err = proc.stderr.read()
+    proc.wait(timeout=120)
+    assert b"Traceback" not in err and b"Exception ignored" not in err, err
+    assert proc.returncode == 141
