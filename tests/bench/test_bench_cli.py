@@ -21,9 +21,28 @@ def _parse(*argv: str) -> argparse.Namespace:
     return build_parser(argv).parse_args(list(argv))
 
 
-def test_every_protocol_setting_but_the_sarsa_overrides_is_an_option():
+def test_every_protocol_setting_is_an_option():
     fields = {f.name for f in dataclasses.fields(TransferProtocol)}
-    assert set(bench_command._PROTOCOL_OPTIONS) == fields - {"sarsa"}
+    assert set(bench_command._PROTOCOL_OPTIONS) == fields - {"sarsa"}  # --sarsa: pairs
+    assert _parse("bench", "transfer", "--out", "x").sarsa is None
+
+
+def test_sarsa_overrides_reach_the_protocol_and_bad_ones_are_refused():
+    import math
+
+    for command in (("bench", "transfer"), ("transfer",)):
+        args = _parse(*command, "--out", "x", "--sarsa", "temperature=0.3", "kappa=inf")
+        protocol = bench_command.protocol_from_args(args, TransferProtocol())
+        assert protocol.sarsa == (("temperature", 0.3), ("kappa", math.inf))
+    for bad, problem in (
+        ("temprature=0.3", "unknown field"),
+        ("temperature=-1", "temperature"),
+        ("seed=3", "seed is set per run"),
+        ("temperature", "expected FIELD=VALUE"),
+    ):
+        args = _parse("bench", "transfer", "--out", "x", "--sarsa", bad)
+        with pytest.raises(CommandError, match=problem):
+            bench_command.protocol_from_args(args, TransferProtocol())
 
 
 def test_command_line_defaults_are_the_protocols():

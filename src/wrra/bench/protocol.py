@@ -203,6 +203,13 @@ class TransferProtocol:
             )
         if not 0.0 < self.threshold <= 1.0:
             raise ConfigError(f"TransferProtocol.threshold: expected (0, 1], got {self.threshold}")
+        overrides = dict(self.sarsa)
+        if "seed" in overrides:
+            raise ConfigError("TransferProtocol.sarsa: seed is set per run, not overridden")
+        try:
+            SarsaConfig.from_dict(overrides)
+        except ConfigError as exc:
+            raise ConfigError(f"TransferProtocol.sarsa: {exc}") from exc
         if not self.sb3_source_multiplier > 0:
             raise ConfigError(
                 "TransferProtocol.sb3_source_multiplier: expected a number > 0, got "

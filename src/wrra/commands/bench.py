@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import math
 from typing import Any
 
 from wrra.bench.learning import (
@@ -100,6 +101,27 @@ def add_protocol_arguments(
         if quick is not None and getattr(quick, name) != default:
             shown += f"; with --quick {_shown(getattr(quick, name))}"
         parser.add_argument(flag, dest=name, default=None, help=f"{text} ({shown})", **kwargs)
+    parser.add_argument(
+        "--sarsa",
+        nargs="+",
+        metavar="FIELD=VALUE",
+        help="two-level SARSA settings other than SarsaConfig's defaults, e.g. "
+        "export_average=0.25 (none)",
+    )
+
+
+def _sarsa_override(text: str) -> tuple[str, Any]:
+    """``"field=value"`` as a pair; the value read as JSON (numbers, true, false)
+    where it parses, ``inf`` as infinity, else as the string."""
+    name, sep, raw = text.partition("=")
+    if not sep or not name:
+        raise CommandError(f"--sarsa {text!r}: expected FIELD=VALUE, e.g. export_average=0.25")
+    if raw == "inf":
+        return name, math.inf
+    try:
+        return name, json.loads(raw)
+    except json.JSONDecodeError:
+        return name, raw
 
 
 def protocol_from_args(args: argparse.Namespace, base: TransferProtocol) -> TransferProtocol:
@@ -113,6 +135,8 @@ def protocol_from_args(args: argparse.Namespace, base: TransferProtocol) -> Tran
         value = getattr(args, name, None)
         if value is not None:
             changes[name] = tuple(value) if name in _TUPLES else value
+    if getattr(args, "sarsa", None):
+        changes["sarsa"] = tuple(_sarsa_override(text) for text in args.sarsa)
     try:
         protocol = dataclasses.replace(base, **changes)
         for spec in protocol.target_layouts:
