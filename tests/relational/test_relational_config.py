@@ -72,6 +72,8 @@ def test_dict_round_trip_with_infinite_kappa() -> None:
         ("ground_policy", "greedy", "expected one of epsilon_greedy, prior_softmax"),
         ("ground_temperature", 0.0, "positive"),
         ("q_init", math.inf, "finite"),
+        ("export_average", 1.0, r"in \[0, 1\)"),
+        ("export_average", -0.25, r"in \[0, 1\)"),
         ("q_abstract_init", math.nan, "NaN"),
         ("use_abstract", 1, "True or False"),
         ("seed", -1, "non-negative integer"),

@@ -11,7 +11,7 @@ import pytest
 from fake_env import FakeRelationalEnv, chain_env, house_env
 
 from wrra.errors import ConfigError
-from wrra.navigation import PaperPolicy
+from wrra.navigation import NAVIGATION, PaperPolicy
 from wrra.relational import (
     AbstractPolicy,
     Atom,
@@ -558,3 +558,67 @@ def test_exported_policy_counts_the_visits_of_each_abstract_situation() -> None:
             key = str(abstract(s))
             by_sigma[key] = by_sigma.get(key, 0) + agent.visits(s)
     assert visits == by_sigma and sum(visits.values()) > 10
+
+
+# --- export of Q_ab averaged over the last episodes ------------------------------
+
+
+def _snapshots(config: SarsaConfig, episodes: int) -> tuple[TwoLevelSarsa, list[dict]]:
+    agent = TwoLevelSarsa(config)
+    snaps: list[dict] = []
+    agent.learn(
+        house_env("c1", "c2", "p1"),
+        episodes,
+        callback=lambda r: snaps.append(dict(agent.q_abstract)) or None,
+        progress=False,
+    )
+    return agent, snaps
+
+
+def test_the_export_averages_q_ab_over_the_last_episodes_of_learning(tmp_path: Path) -> None:
+    agent, snaps = _snapshots(SarsaConfig(seed=3, export_average=0.25), 12)
+    last = snaps[-3:]  # ⌈0.25 · 12⌉ = 3 episodes
+    exported = agent.exported_q_abstract()
+    assert exported.keys() == agent.q_abstract.keys()
+    for key, value in exported.items():
+        present = [s[key] for s in last if key in s]
+        assert value == pytest.approx(sum(present) / len(present))
+    assert any(exported[k] != agent.q_abstract[k] for k in exported)  # not the final values
+    # Acting keeps the current values; the saved Q_ab and π_ab are the averaged ones.
+    sigma, alpha = next(iter(exported))
+    assert agent.q_abstract_table()[sigma][alpha] == agent.q_abstract[(sigma, alpha)]
+    agent.save(tmp_path / "policy.json", tmp_path / "q.json")
+    loaded = TwoLevelSarsa.from_transfer(
+        SarsaConfig(), tmp_path / "policy.json", tmp_path / "q.json", vocabulary=NAVIGATION
+    )
+    assert loaded.q_abstract == pytest.approx(exported)
+    # π_ab is the softmax of the averaged values at the export temperature.
+    tau = agent.config.export_temperature
+    for sigma, row in agent.abstract_policy().table.items():
+        init = agent.config.q_abstract_init
+        values = {alpha: exported.get((sigma, alpha), init) for alpha in row}
+        top = max(values.values())
+        weights = {alpha: math.exp((v - top) / tau) for alpha, v in values.items()}
+        total = sum(weights.values())
+        assert row == pytest.approx({alpha: w / total for alpha, w in weights.items()})
+
+
+def test_no_averaging_exports_the_final_values_and_learning_is_unchanged() -> None:
+    averaged, snaps_avg = _snapshots(SarsaConfig(seed=4, export_average=0.5), 10)
+    final, snaps = _snapshots(SarsaConfig(seed=4), 10)
+    assert snaps_avg == snaps  # averaging only reads the table
+    assert final.exported_q_abstract() == final.q_abstract
+    assert final.abstract_policy().table != averaged.abstract_policy().table
+
+
+def test_each_learn_call_averages_its_own_last_episodes() -> None:
+    agent, _ = _snapshots(SarsaConfig(seed=5, export_average=0.5), 8)
+    snaps: list[dict] = []
+    agent.learn(
+        house_env("c1", "c2", "p1"),
+        2,
+        callback=lambda r: snaps.append(dict(agent.q_abstract)) or None,
+        progress=False,
+    )
+    (only,) = snaps[-1:]  # ⌈0.5 · 2⌉ = 1: the last episode of the second call
+    assert agent.exported_q_abstract() == only

@@ -281,9 +281,10 @@ def run_learning_benchmark(
 #: (the renaming φ, π_ab exported at the learning temperature 0.5, optimistic Q_ab,
 #: constant ground values, uniform exploration), and measured alternatives that are
 #: not defaults switched on: the renaming φ with the role-pattern fallback of rare
-#: rows (``SarsaConfig.prior_fallback``) and the ground level tilting π_ab by its
-#: values (``SarsaConfig.ground_policy``); ``before`` has the three value and
-#: exploration rules switched back.
+#: rows (``SarsaConfig.prior_fallback``), the ground level tilting π_ab by its
+#: values (``SarsaConfig.ground_policy``) and π_ab exported from Q_ab averaged over
+#: the last quarter of the source episodes (``SarsaConfig.export_average``);
+#: ``before`` has the three value and exploration rules switched back.
 ABLATION: dict[str, tuple[tuple[str, Any], ...]] = {
     "default": (),
     "renaming-phi": (("abstraction", "renaming"),),
@@ -293,6 +294,7 @@ ABLATION: dict[str, tuple[tuple[str, Any], ...]] = {
     "constant-ground-init": (("ground_init", "constant"),),
     "uniform-exploration": (("exploration", "uniform"),),
     "prior-softmax-ground": (("ground_policy", "prior_softmax"),),
+    "averaged-export": (("export_average", 0.25),),
     "before": (
         ("q_abstract_init", 0.0),
         ("ground_init", "constant"),

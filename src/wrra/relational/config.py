@@ -86,6 +86,22 @@ class SarsaConfig:
     / 0.68 against 1.00 / 0.71, hand-written houses equal (ablation variant
     ``soft-export``)."""
 
+    export_average: float = 0.0
+    """Fraction f, in [0, 1), of the episodes of a ``learn`` call, the last ones,
+    whose Q_ab is averaged for export: the exported π_ab and the saved Q_ab are
+    the mean of Q_ab at the end of each of the last ⌈f·n⌉ of its n episodes
+    (Polyak–Ruppert iterate averaging); ``0`` exports the final values. Why: with a
+    constant step size (``alpha_abstract``) Q_ab keeps fluctuating around its
+    values, by a standard deviation of 0.3 to 0.9 over the last 150 of 300 source
+    episodes in σ = ``inRoom(X) ∧ nonTargetRoom(X) ∧ seeNoDoors() ∧
+    notAllDoorsVisited() ∧ targetUnlikelyBehind(Y)``, where findDoor() and a
+    repeated exploration() are within a step of each other; exported at
+    ``export_temperature``, the final values of one seed put 0.97 on exploration(),
+    which in an explored room leaves the situation as it was, and π_ab alone
+    looped there until truncation. Averaged over the last quarter, every seed
+    favours findDoor() there. Learning and acting use the current values either
+    way. Measured in ``SarsaConfig``'s field of that name in the README."""
+
     abstract_epsilon: float = 0.1
     """ε_ab of the ε-soft π_ab, in [0, 1]."""
 
@@ -261,6 +277,8 @@ class SarsaConfig:
         for name in ("temperature", "export_temperature", "ground_temperature"):
             if not (0.0 < getattr(self, name) < math.inf):
                 raise fail(name, "must be positive and finite")
+        if not (0.0 <= self.export_average < 1.0):
+            raise fail("export_average", "must be in [0, 1)")
         if not (0.0 <= self.prior_fallback < math.inf):
             raise fail("prior_fallback", "must be >= 0 and finite")
         for name in ("kappa", "transfer_kappa"):

@@ -32,7 +32,8 @@ The module reads top to bottom as the algorithm runs:
    terminal state); termination does not bootstrap. ε decays per episode.
 4. Episodes (``learn``, ``evaluate``), inspection and export. The exported π_ab is
    the softmax of Q_ab at ``export_temperature`` (greedier than acting's
-   ``temperature``); a transferred π_0 over the renaming φ can lean on its role
+   ``temperature``), of Q_ab averaged over the last episodes of learning with
+   ``export_average`` > 0; a transferred π_0 over the renaming φ can lean on its role
    patterns where it was seen rarely (``prior_fallback``, :mod:`wrra.relational.fallback`).
    :meth:`~TwoLevelSarsa.save` writes π_ab and Q_ab with one shared ``run_id``, and
    :meth:`~TwoLevelSarsa.from_transfer` refuses a pair whose ids differ.
@@ -159,6 +160,10 @@ class TwoLevelSarsa:
         self.q_abstract: dict[Key, float] = {}  # Q_ab(σ, α), updated or loaded
         self.n_ground: dict[Situation, int] = {}  # n(s): times acted in s while learning
         self.n_abstract: dict[Situation, int] = {}  # m(σ): abstract updates at σ
+        # Sums and counts of Q_ab at the ends of the averaged episodes (export_average).
+        self._q_sums: dict[Key, float] = {}
+        self._q_counts: dict[Key, int] = {}
+        self._average_from = 0  # the first averaged episode of the current learn call
         # Rows seen rarely in the source lean on their role pattern (fallback.py).
         self.prior = (
             None
@@ -236,8 +241,11 @@ class TwoLevelSarsa:
 
     # --- 2. the policy ----------------------------------------------------------
 
-    def _q_ab(self, sigma: Situation, alpha: Atom) -> float:
-        return self.q_abstract.get((sigma, alpha), self.config.q_abstract_init)
+    def _q_ab(
+        self, sigma: Situation, alpha: Atom, table: Mapping[Key, float] | None = None
+    ) -> float:
+        q = self.q_abstract if table is None else table
+        return q.get((sigma, alpha), self.config.q_abstract_init)
 
     def _initial_q_g(self, s: Situation, a: Atom) -> float:
         cfg = self.config
@@ -283,13 +291,14 @@ class TwoLevelSarsa:
         alphas: Sequence[Atom],
         prior: Mapping[Atom, float] | None,
         temperature: float | None = None,
+        table: Mapping[Key, float] | None = None,
     ) -> list[float]:
         """π_ab(σ, ·) over ``alphas``: the learned softmax (at ``temperature``, the
-        configured one when None) or ε-soft of Q_ab, blended with the starting
-        policy's row when there is one."""
+        configured one when None) or ε-soft of Q_ab (or of ``table``), blended with
+        the starting policy's row when there is one."""
         cfg = self.config
         tau = cfg.temperature if temperature is None else temperature
-        qs = [self._q_ab(sigma, alpha) for alpha in alphas]
+        qs = [self._q_ab(sigma, alpha, table) for alpha in alphas]
         if cfg.policy_form == "softmax":
             top = max(qs)
             weights = [math.exp((q - top) / tau) for q in qs]
@@ -509,6 +518,10 @@ class TwoLevelSarsa:
             One :class:`EpisodeRecord` per episode run.
         """
         seeds = self._seeds(episodes, reset_seeds, self.episodes_done)
+        # The export averages Q_ab over the last ⌈f·n⌉ episodes of this call.
+        self._q_sums, self._q_counts = {}, {}
+        averaged = math.ceil(self.config.export_average * len(seeds))
+        self._average_from = len(seeds) - averaged
         return self._run(env, seeds, True, False, callback, progress, "learn")
 
     def evaluate(
@@ -555,6 +568,8 @@ class TwoLevelSarsa:
                 number = self.episodes_done if learning else k
                 record = self._episode(env, seed, number, learning, greedy)
                 records.append(record)
+                if learning and k >= self._average_from:
+                    self._add_to_average()
                 if bar is not None:
                     wins = sum(r.success for r in records[-20:])
                     bar.set_postfix(success=f"{wins / min(len(records), 20):.2f}", refresh=False)
@@ -616,7 +631,23 @@ class TwoLevelSarsa:
             actions=tuple(a for a, _ in self._trace[:steps]),
         )
 
+    def _add_to_average(self) -> None:
+        sums, counts = self._q_sums, self._q_counts
+        for key, value in self.q_abstract.items():
+            sums[key] = sums.get(key, 0.0) + value
+            counts[key] = counts.get(key, 0) + 1
+
     # --- inspection and export ------------------------------------------------------
+
+    def exported_q_abstract(self) -> dict[Key, float]:
+        """Q_ab as exported: each pair's mean over the averaged episodes of the last
+        ``learn`` call (``SarsaConfig.export_average``), its current value where it
+        was not averaged."""
+        sums, counts = self._q_sums, self._q_counts
+        return {
+            key: sums[key] / counts[key] if key in counts else value
+            for key, value in self.q_abstract.items()
+        }
 
     def q_value(self, situation: Situation, behavior: Atom) -> float:
         """Q_g(s, a); for a situation not met while learning, the initial value it
@@ -632,10 +663,12 @@ class TwoLevelSarsa:
         """n(s): how often the learner acted in ``situation`` while learning."""
         return self.n_ground.get(situation, 0)
 
-    def q_abstract_table(self) -> dict[Situation, dict[Atom, float]]:
-        """Q_ab as ``{σ: {α: value}}`` over the updated or loaded pairs, sorted by str."""
+    def q_abstract_table(self, exported: bool = False) -> dict[Situation, dict[Atom, float]]:
+        """Q_ab as ``{σ: {α: value}}`` over the updated or loaded pairs, sorted by str
+        (``exported``: the values :meth:`save` writes, :meth:`exported_q_abstract`)."""
+        table = self.exported_q_abstract() if exported else self.q_abstract
         out: dict[Situation, dict[Atom, float]] = {}
-        for (sigma, alpha), value in sorted(self.q_abstract.items(), key=lambda kv: str(kv[0][1])):
+        for (sigma, alpha), value in sorted(table.items(), key=lambda kv: str(kv[0][1])):
             out.setdefault(sigma, {})[alpha] = value
         return dict(sorted(out.items(), key=lambda kv: str(kv[0])))
 
@@ -654,6 +687,7 @@ class TwoLevelSarsa:
             if row is not None:
                 priors.setdefault(self.phi.abstract(s), []).append(row)
         table: dict[Situation, dict[Atom, float]] = {}
+        exported = self.exported_q_abstract()
         for sigma, found in self._met.items():
             alphas = sorted(found, key=str)
             rows = priors.get(sigma)
@@ -662,7 +696,7 @@ class TwoLevelSarsa:
                 prior = {
                     alpha: sum(r.get(alpha, 0.0) for r in rows) / len(rows) for alpha in alphas
                 }
-            probs = self._pi_ab(sigma, alphas, prior, self.config.export_temperature)
+            probs = self._pi_ab(sigma, alphas, prior, self.config.export_temperature, exported)
             table[sigma] = dict(zip(alphas, probs, strict=True))
         visits = {str(sigma): 0 for sigma in self._met}
         for s, n in self.n_ground.items():
@@ -699,7 +733,7 @@ class TwoLevelSarsa:
         policy = self.abstract_policy()
         policy.metadata[RUN_ID] = run_id
         # Q_ab first: a policy file is never newer than the table it was saved with.
-        save_q_abstract(self.q_abstract_table(), q_abstract_path, metadata=meta)
+        save_q_abstract(self.q_abstract_table(exported=True), q_abstract_path, metadata=meta)
         policy.save(policy_path)
         return run_id
 
