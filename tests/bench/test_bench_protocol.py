@@ -27,6 +27,7 @@ from wrra.bench.transfer import _skip, run_inputs, run_transfer_benchmark
 from wrra.envs.config import WorldConfig
 from wrra.envs.house_env import HouseEnv
 from wrra.errors import ConfigError
+from wrra.relational.config import SarsaConfig
 
 TINY = dict(
     source_houses=2,
@@ -174,6 +175,21 @@ def test_a_runs_inputs_are_what_it_reads():
         assert run_inputs(sb3) != run_inputs(replace(sb3, protocol=other)), method
     task = RunTask("oracle", 0, 0, base, "p")
     assert run_inputs(task) != run_inputs(replace(task, protocol=replace(base, target_episodes=3)))
+
+
+def test_a_runs_inputs_hold_the_learners_whole_configuration(monkeypatch):
+    task = RunTask("two-level-transfer", 1, 0, TransferProtocol(**TINY), "p")
+    config = run_inputs(task)["sarsa_config"]
+    assert config == {k: v for k, v in SarsaConfig().to_dict().items() if k != "seed"}
+    tuned = replace(task.protocol, sarsa=(("temperature", 0.3),))
+    assert run_inputs(replace(task, protocol=tuned))["sarsa_config"]["temperature"] == 0.3
+    # Runs saved under other learner defaults are other runs, even with no override.
+    before = run_inputs(task)
+    monkeypatch.setattr(
+        protocol_module.SarsaConfig, "from_dict", classmethod(lambda cls, d: SarsaConfig(alpha=0.3))
+    )
+    assert run_inputs(task)["sarsa_config"]["alpha"] == 0.3
+    assert run_inputs(task) != before
 
 
 def test_per_run_files_hold_their_settings(tiny_run: Path):

@@ -234,6 +234,11 @@ class TransferProtocol:
         for name in ("methods", "target_families", "target_layouts"):
             d[name] = list(getattr(self, name))
         d["sarsa"] = dict(self.sarsa)
+        # The learner's whole configuration (defaults included, the seed is per run),
+        # so that runs saved under other SarsaConfig defaults are not reused.
+        effective = SarsaConfig.from_dict(dict(self.sarsa)).to_dict()
+        effective.pop("seed")
+        d["sarsa_config"] = effective
         return d
 
     @property
