@@ -100,7 +100,16 @@ class SarsaConfig:
     which in an explored room leaves the situation as it was, and π_ab alone
     looped there until truncation. Averaged over the last quarter, every seed
     favours findDoor() there. Learning and acting use the current values either
-    way. Measured in ``SarsaConfig``'s field of that name in the README."""
+    way. Default ``0``: measured with the transfer benchmark (``--sarsa
+    export_average=0.25`` against the default; 3 seeds × 20 houses of each held-out
+    family, ``"realistic"``, 30 episodes), π_ab alone gains on three families,
+    success / SPL ``eval`` 0.99 / 0.66 against 0.97 / 0.66, ``stress`` 0.88 / 0.45
+    against 0.84 / 0.43, ``grid`` 0.93 / 0.60 against 0.89 / 0.57, and holds on
+    ``large`` (0.80 / 0.48 against 0.81 / 0.47); but transfer learning over the 30
+    episodes stays where it was (``stress`` 0.94 / 0.55 against 0.93 / 0.54,
+    ``grid`` 0.94 / 0.70 against 0.95 / 0.68, ``eval`` and ``large`` equal) and its
+    first-episode success falls on ``stress`` (0.88 against 0.95) and ``large``
+    (0.80 against 0.85). Ablation variant ``averaged-export``."""
 
     abstract_epsilon: float = 0.1
     """ε_ab of the ε-soft π_ab, in [0, 1]."""
