@@ -76,6 +76,7 @@ def test_dict_round_trip_with_infinite_kappa() -> None:
         ("export_average", -0.25, r"in \[0, 1\)"),
         ("q_abstract_init", math.nan, "NaN"),
         ("use_abstract", 1, "True or False"),
+        ("stall_guard", "yes", "True or False"),
         ("seed", -1, "non-negative integer"),
         ("seed", 1.5, "non-negative integer"),
         ("gamma", True, "expected a number"),

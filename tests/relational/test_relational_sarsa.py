@@ -622,3 +622,42 @@ def test_each_learn_call_averages_its_own_last_episodes() -> None:
     )
     (only,) = snaps[-1:]  # ⌈0.5 · 2⌉ = 1: the last episode of the second call
     assert agent.exported_q_abstract() == only
+
+
+# --- the stall guard --------------------------------------------------------------
+
+
+def _stall_env() -> FakeRelationalEnv:
+    """In ``a``, exploration() changes nothing; findDoor() reaches the goal."""
+    a = Situation.parse("inRoom(r1) ∧ nonTargetRoom(r1) ∧ seeNoDoors()")
+    goal = Situation.parse("inRoom(kitchen) ∧ inTargetRoom()")
+    explore, find = Atom("exploration"), Atom("findDoor")
+    return FakeRelationalEnv(
+        {"a": a, "goal": goal},
+        {"a": {explore: ("a", -1.0), find: ("goal", 10.0)}},
+        start="a",
+        outcomes={"goal": True},
+        max_steps=10,
+    )
+
+
+@pytest.mark.parametrize("guard", [False, True])
+def test_the_stall_guard_does_not_repeat_a_behavior_that_changed_nothing(guard: bool) -> None:
+    env = _stall_env()
+    config = SarsaConfig(seed=0, kappa=math.inf, stall_guard=guard)
+    agent = TwoLevelSarsa(config)
+    a = env.situations["a"]
+    sigma = agent.phi.abstract(a)
+    agent.q_abstract[(sigma, Atom("exploration"))] = 5.0  # π_ab: exploration() ≈ 1
+    agent.q_abstract[(sigma, Atom("findDoor"))] = -5.0
+    (record,) = agent.evaluate(env, 1, greedy=False)
+    if guard:  # one stall, then the only other behavior
+        assert record.actions == (Atom("exploration"), Atom("findDoor")) and record.success
+    else:
+        assert set(record.actions) == {Atom("exploration")} and record.truncated
+    # Learning never uses it: the same learner learns as without the guard.
+    learned = [
+        TwoLevelSarsa(replace(config, stall_guard=g)).learn(_stall_env(), 5, progress=False)
+        for g in (False, True)
+    ]
+    assert learned[0] == learned[1]

@@ -236,6 +236,16 @@ class SarsaConfig:
     against 0.97 / 0.75, the 3 × 3 grid 0.70 / 0.64 against 0.70 / 0.70; still
     below the role φ on every family."""
 
+    stall_guard: bool = False
+    """When acting without learning (``evaluate``: π_ab alone, or a learned policy
+    run as it is): a behavior after which the ground situation is the same as
+    before it is not chosen again at once; the next choice is drawn from the
+    policy over the other valid behaviors (when there is one). Why: situations do
+    not say what was just tried, so a stochastic π_ab that puts most of its mass on
+    a behavior that changes nothing there (``exploration()`` in a room already
+    explored, ``goToDoor(d)`` in front of ``d``) repeats it until truncation.
+    Learning is unchanged either way (a learner's own values see the stall)."""
+
     use_abstract: bool = True
     """False gives plain ground SARSA (no Q_ab, no π_ab), for comparison."""
 
@@ -254,8 +264,9 @@ class SarsaConfig:
                     raise fail(f.name, "expected a number")
                 if math.isnan(value):
                     raise fail(f.name, "is NaN")
-        if not isinstance(self.use_abstract, bool):
-            raise fail("use_abstract", "expected True or False")
+        for name in ("use_abstract", "stall_guard"):
+            if not isinstance(getattr(self, name), bool):
+                raise fail(name, "expected True or False")
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise fail("seed", "expected a non-negative integer")
 

@@ -586,11 +586,18 @@ class TwoLevelSarsa:
     ) -> EpisodeRecord:
         obs, info = env.reset(seed=seed)
         self._trace = []
+        guard = self.config.stall_guard and not learning
+        before: list[Any] = [None]  # the situation the last behavior was chosen in
 
         def next_action(obs: Any, info: Mapping[str, Any]) -> Atom:
             valid = _valid(env, obs, info)
             if learning and not self._trace:
                 return self.begin(obs, valid)
+            if guard and self._trace and obs == before[0]:
+                # The last behavior left the situation as it was: try another one.
+                others = [a for a in valid if a != self._trace[-1][0]]
+                valid = others or valid
+            before[0] = obs
             action, from_abstract = self._choose(obs, valid, greedy)
             self._trace.append((action, from_abstract))
             return action
