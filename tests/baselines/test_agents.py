@@ -80,3 +80,34 @@ def test_oracle_solves_generated_houses(family):
         layout = generate_layout(house, family=family)
         (record,) = run_episodes(HouseEnv(layout=layout), OracleAgent(), 1)
         assert record.success, f"{layout.name}: {[str(a) for a in record.actions]}"
+
+
+def test_run_episodes_with_the_stall_guard_does_not_repeat_a_behavior_that_changed_nothing():
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).parents[1] / "relational"))
+    from fake_env import FakeRelationalEnv
+
+    from wrra.relational import Atom, Situation
+
+    a = Situation.parse("inRoom(r1) ∧ nonTargetRoom(r1) ∧ seeNoDoors()")
+    goal = Situation.parse("inRoom(kitchen) ∧ inTargetRoom()")
+    explore, find = Atom("exploration"), Atom("findDoor")
+
+    def env() -> FakeRelationalEnv:
+        return FakeRelationalEnv(
+            {"a": a, "goal": goal},
+            {"a": {explore: ("a", -1.0), find: ("goal", 10.0)}},
+            start="a",
+            outcomes={"goal": True},
+            max_steps=5,
+        )
+
+    def keeps_exploring(env, situation, valid):
+        return explore if explore in valid else valid[0]
+
+    (plain,) = run_episodes(env(), keeps_exploring, 1)
+    assert plain.actions == (explore,) * 5 and plain.truncated
+    (guarded,) = run_episodes(env(), keeps_exploring, 1, stall_guard=True)
+    assert guarded.actions == (explore, find) and guarded.success

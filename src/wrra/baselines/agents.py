@@ -166,9 +166,14 @@ def run_episodes(
     episodes: int,
     reset_seeds: Sequence[int] | None = None,
     seed: int = 0,
+    stall_guard: bool = False,
 ) -> list[EpisodeRecord]:
     """Run ``agent(env, situation, valid_behaviors) -> behavior`` for ``episodes``
-    episodes; episode i resets with ``reset_seeds[i]`` (default ``seed + i``)."""
+    episodes; episode i resets with ``reset_seeds[i]`` (default ``seed + i``).
+
+    With ``stall_guard`` a behavior after which the situation is unchanged is left out
+    of the next choice (when another is valid), as ``SarsaConfig.stall_guard`` does
+    for the learner."""
     records = []
     for i in range(episodes):
         reset_seed = reset_seeds[i] if reset_seeds is not None else seed + i
@@ -178,8 +183,13 @@ def run_episodes(
         path = 0.0
         actions: list[Atom] = []
         terminated = truncated = False
+        before = None
         while not (terminated or truncated):
-            behavior = agent(env, situation, tuple(info["valid_behaviors"]))
+            valid = tuple(info["valid_behaviors"])
+            if stall_guard and actions and situation == before:
+                valid = tuple(a for a in valid if a != actions[-1]) or valid
+            before = situation
+            behavior = agent(env, situation, valid)
             actions.append(behavior)
             situation, reward, terminated, truncated, info = env.step(behavior)
             total += float(reward)
