@@ -244,7 +244,14 @@ class SarsaConfig:
     not say what was just tried, so a stochastic π_ab that puts most of its mass on
     a behavior that changes nothing there (``exploration()`` in a room already
     explored, ``goToDoor(d)`` in front of ``d``) repeats it until truncation.
-    Learning is unchanged either way (a learner's own values see the stall)."""
+    Learning is unchanged either way (a learner's own values see the stall).
+    Default ``False``, because every published benchmark figure was measured
+    without it; measured with ``wrra bench transfer --sarsa stall_guard=true
+    --methods two-level-zero-shot`` (3 seeds × 20 houses per held-out family,
+    ``"realistic"``, 30 episodes), π_ab alone success / SPL with the guard against
+    without: ``eval`` 0.99 / 0.68 against 0.97 / 0.66, ``stress`` 0.92 / 0.45
+    against 0.84 / 0.43, ``large`` 0.85 / 0.49 against 0.81 / 0.47, ``grid`` 0.96
+    / 0.60 against 0.89 / 0.57 (the README has the table)."""
 
     use_abstract: bool = True
     """False gives plain ground SARSA (no Q_ab, no π_ab), for comparison."""
