@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 import pytest
 
 from wrra.baselines.agents import OracleAgent, PolicyAgent, evaluate_agent, run_episodes
@@ -9,6 +12,7 @@ from wrra.envs.house_env import HouseEnv
 from wrra.envs.oracle import oracle_route
 from wrra.envs.presets import PRESETS, load_preset
 from wrra.navigation.paper_policy import PaperPolicy
+from wrra.relational import Atom
 from wrra.relational.policy import RandomPolicy
 
 
@@ -83,31 +87,15 @@ def test_oracle_solves_generated_houses(family):
 
 
 def test_run_episodes_with_the_stall_guard_does_not_repeat_a_behavior_that_changed_nothing():
-    import sys
-    from pathlib import Path
-
     sys.path.insert(0, str(Path(__file__).parents[1] / "relational"))
-    from fake_env import FakeRelationalEnv
+    from fake_env import stall_env
 
-    from wrra.relational import Atom, Situation
-
-    a = Situation.parse("inRoom(r1) ∧ nonTargetRoom(r1) ∧ seeNoDoors()")
-    goal = Situation.parse("inRoom(kitchen) ∧ inTargetRoom()")
     explore, find = Atom("exploration"), Atom("findDoor")
-
-    def env() -> FakeRelationalEnv:
-        return FakeRelationalEnv(
-            {"a": a, "goal": goal},
-            {"a": {explore: ("a", -1.0), find: ("goal", 10.0)}},
-            start="a",
-            outcomes={"goal": True},
-            max_steps=5,
-        )
 
     def keeps_exploring(env, situation, valid):
         return explore if explore in valid else valid[0]
 
-    (plain,) = run_episodes(env(), keeps_exploring, 1)
+    (plain,) = run_episodes(stall_env(max_steps=5), keeps_exploring, 1)
     assert plain.actions == (explore,) * 5 and plain.truncated
-    (guarded,) = run_episodes(env(), keeps_exploring, 1, stall_guard=True)
+    (guarded,) = run_episodes(stall_env(max_steps=5), keeps_exploring, 1, stall_guard=True)
     assert guarded.actions == (explore, find) and guarded.success

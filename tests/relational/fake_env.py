@@ -130,3 +130,16 @@ def house_env(good: str, bad: str, place: str, max_steps: int = 10) -> FakeRelat
         outcomes={"goal": True, "trap": False},
         max_steps=max_steps,
     )
+
+
+def stall_env(max_steps: int = 10) -> FakeRelationalEnv:
+    """In ``a``, exploration() changes nothing (a stall); findDoor() reaches the goal."""
+    a = Situation.parse("inRoom(r1) ∧ nonTargetRoom(r1) ∧ seeNoDoors()")
+    goal = Situation.parse("inRoom(kitchen) ∧ inTargetRoom()")
+    return FakeRelationalEnv(
+        {"a": a, "goal": goal},
+        {"a": {Atom("exploration"): ("a", -1.0), Atom("findDoor"): ("goal", 10.0)}},
+        start="a",
+        outcomes={"goal": True},
+        max_steps=max_steps,
+    )

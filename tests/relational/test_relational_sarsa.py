@@ -8,7 +8,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
-from fake_env import FakeRelationalEnv, chain_env, house_env
+from fake_env import FakeRelationalEnv, chain_env, house_env, stall_env
 
 from wrra.errors import ConfigError
 from wrra.navigation import NAVIGATION, PaperPolicy
@@ -627,23 +627,9 @@ def test_each_learn_call_averages_its_own_last_episodes() -> None:
 # --- the stall guard --------------------------------------------------------------
 
 
-def _stall_env() -> FakeRelationalEnv:
-    """In ``a``, exploration() changes nothing; findDoor() reaches the goal."""
-    a = Situation.parse("inRoom(r1) ∧ nonTargetRoom(r1) ∧ seeNoDoors()")
-    goal = Situation.parse("inRoom(kitchen) ∧ inTargetRoom()")
-    explore, find = Atom("exploration"), Atom("findDoor")
-    return FakeRelationalEnv(
-        {"a": a, "goal": goal},
-        {"a": {explore: ("a", -1.0), find: ("goal", 10.0)}},
-        start="a",
-        outcomes={"goal": True},
-        max_steps=10,
-    )
-
-
 @pytest.mark.parametrize("guard", [False, True])
 def test_the_stall_guard_does_not_repeat_a_behavior_that_changed_nothing(guard: bool) -> None:
-    env = _stall_env()
+    env = stall_env()
     config = SarsaConfig(seed=0, kappa=math.inf, stall_guard=guard)
     agent = TwoLevelSarsa(config)
     a = env.situations["a"]
@@ -657,7 +643,7 @@ def test_the_stall_guard_does_not_repeat_a_behavior_that_changed_nothing(guard: 
         assert set(record.actions) == {Atom("exploration")} and record.truncated
     # Learning never uses it: the same learner learns as without the guard.
     learned = [
-        TwoLevelSarsa(replace(config, stall_guard=g)).learn(_stall_env(), 5, progress=False)
+        TwoLevelSarsa(replace(config, stall_guard=g)).learn(stall_env(), 5, progress=False)
         for g in (False, True)
     ]
     assert learned[0] == learned[1]
