@@ -98,10 +98,11 @@ class SarsaConfig:
     repeated exploration() are within a step of each other; exported at
     ``export_temperature``, the final values of one seed put 0.97 on exploration(),
     which in an explored room leaves the situation as it was, and π_ab alone
-    looped there until truncation. Averaged over the last quarter, every seed
-    favours findDoor() there. Learning and acting use the current values either
-    way. Default ``0``: measured with the transfer benchmark (``--sarsa
-    export_average=0.25`` against the default; 3 seeds × 20 houses of each held-out
+    looped there until truncation. Averaged over the last quarter, that seed's
+    values give findDoor() 0.77 there (the other two seeds: 0.40 and 0.98).
+    Learning and acting use the current values either way. Default ``0``:
+    measured with the transfer benchmark (``--sarsa export_average=0.25`` against
+    the default; 3 seeds × 20 houses of each held-out
     family, ``"realistic"``, 30 episodes), π_ab alone gains on three families,
     success / SPL ``eval`` 0.99 / 0.66 against 0.97 / 0.66, ``stress`` 0.88 / 0.45
     against 0.84 / 0.43, ``grid`` 0.93 / 0.60 against 0.89 / 0.57, and holds on
