@@ -93,13 +93,12 @@ class SarsaConfig:
     (Polyak–Ruppert iterate averaging); ``0`` exports the final values. Why: with a
     constant step size (``alpha_abstract``) Q_ab keeps fluctuating around its
     values, by a standard deviation of 0.3 to 0.9 over the last 150 of 300 source
-    episodes in σ = ``inRoom(X) ∧ nonTargetRoom(X) ∧ seeNoDoors() ∧
-    notAllDoorsVisited() ∧ targetUnlikelyBehind(Y)``, where findDoor() and a
-    repeated exploration() are within a step of each other; exported at
-    ``export_temperature``, the final values of one seed put 0.97 on exploration(),
-    which in an explored room leaves the situation as it was, and π_ab alone
-    looped there until truncation. Averaged over the last quarter, that seed's
-    values give findDoor() 0.77 there (the other two seeds: 0.40 and 0.98).
+    episodes in an abstract situation of the navigation task where two behaviors
+    are within a step of each other (the README names it); exported at
+    ``export_temperature``, the final values of one seed put 0.97 on the one that
+    leaves the situation as it was there, and π_ab alone looped until truncation.
+    Averaged over the last quarter, that seed's values give the other one 0.77
+    (the other two seeds: 0.40 and 0.98).
     Learning and acting use the current values either way. Default ``0``:
     measured with the transfer benchmark (``--sarsa export_average=0.25`` against
     the default; 3 seeds × 20 houses of each held-out
@@ -243,8 +242,9 @@ class SarsaConfig:
     before it is not chosen again at once; the next choice is drawn from the
     policy over the other valid behaviors (when there is one). Why: situations do
     not say what was just tried, so a stochastic π_ab that puts most of its mass on
-    a behavior that changes nothing there (``exploration()`` in a room already
-    explored, ``goToDoor(d)`` in front of ``d``) repeats it until truncation.
+    a behavior that changes nothing there (in the navigation task: exploring a room
+    already explored, driving to the door it stands at) repeats it until
+    truncation.
     Learning is unchanged either way (a learner's own values see the stall).
     Default ``False``, because every published benchmark figure was measured
     without it; measured with ``wrra bench transfer --sarsa stall_guard=true
