@@ -136,3 +136,10 @@ def test_an_output_path_that_is_a_file_fails_before_any_run(tmp_path: Path, caps
     assert code == 2
     assert "--out" in capsys.readouterr().err
     assert blocker.read_text() == "keep me"
+
+
+def test_the_stall_guard_flag_reaches_the_protocol():
+    args = _parse("bench", "transfer", "--out", "x")
+    assert bench_command.protocol_from_args(args, TransferProtocol()).stall_guard is False
+    args = _parse("bench", "transfer", "--out", "x", "--stall-guard")
+    assert bench_command.protocol_from_args(args, TransferProtocol()).stall_guard is True

@@ -320,3 +320,39 @@ def test_target_runs_of_a_failed_source_are_reported_not_run(tmp_path: Path):
         ("two-level-zero-shot", 1),
     }
     assert {r.error for r in skipped} == {"SourceFailed: no source run for seed 1"}
+
+
+@pytest.mark.parametrize("method", ["paper-policy", "random", "oracle"])
+def test_the_protocols_stall_guard_reaches_the_fixed_policies(monkeypatch, method):
+    seen = []
+
+    def fake_run_episodes(env, agent, episodes, reset_seeds=None, seed=0, stall_guard=False):
+        seen.append(stall_guard)
+        return []
+
+    monkeypatch.setattr(protocol_module, "run_episodes", fake_run_episodes)
+    for guard in (False, True):
+        protocol = TransferProtocol(**{**TINY, "stall_guard": guard})
+        protocol_module._target_rows(RunTask(method, 0, 0, protocol, "p"))
+    assert seen == [False, method != "oracle"]  # the oracle follows its own route
+    with pytest.raises(ConfigError, match="stall_guard"):
+        TransferProtocol(**{**TINY, "stall_guard": "yes"})
+
+
+def test_the_protocols_stall_guard_reaches_pi_ab_alone(monkeypatch):
+    seen = []
+
+    class FakeLearner:
+        @classmethod
+        def from_transfer(cls, config, *paths, vocabulary=None):
+            seen.append(config.stall_guard)
+            return cls()
+
+        def evaluate(self, env, episodes, greedy=True, reset_seeds=None):
+            return []
+
+    monkeypatch.setattr(protocol_module, "TwoLevelSarsa", FakeLearner)
+    for guard in (False, True):
+        protocol = TransferProtocol(**{**TINY, "stall_guard": guard})
+        protocol_module._target_rows(RunTask("two-level-zero-shot", 0, 0, protocol, "p"))
+    assert seen == [False, True]

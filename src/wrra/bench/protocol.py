@@ -172,6 +172,12 @@ class TransferProtocol:
     """Methods to run (a subset of :data:`METHODS`)."""
     sarsa: tuple[tuple[str, Any], ...] = ()
     """Overrides of :class:`~wrra.relational.config.SarsaConfig` fields (pairs)."""
+    stall_guard: bool = False
+    """The policies that act without learning, ``random``, ``paper-policy`` and
+    ``two-level-zero-shot``, act with the stall guard: a behavior after which the
+    situation is unchanged is left out of the next choice
+    (:func:`~wrra.baselines.agents.run_episodes`, ``SarsaConfig.stall_guard``), so
+    π_ab alone and the paper's rules are compared on equal terms."""
 
     def __post_init__(self) -> None:
         unknown = [m for m in self.methods if m not in METHODS]
@@ -203,6 +209,10 @@ class TransferProtocol:
             )
         if not 0.0 < self.threshold <= 1.0:
             raise ConfigError(f"TransferProtocol.threshold: expected (0, 1], got {self.threshold}")
+        if not isinstance(self.stall_guard, bool):
+            raise ConfigError(
+                f"TransferProtocol.stall_guard: expected True or False, got {self.stall_guard!r}"
+            )
         overrides = dict(self.sarsa)
         if "seed" in overrides:
             raise ConfigError("TransferProtocol.sarsa: seed is set per run, not overridden")
@@ -451,10 +461,13 @@ def _target_rows(task: RunTask) -> list[EpisodeRow]:
         else:
             policy = RandomPolicy() if method == "random" else PaperPolicy()
             agent = PolicyAgent(policy, seed=task.seed)
-        records = run_episodes(env, agent, p.target_episodes, reset_seeds=seeds)
+        guard = p.stall_guard and method != "oracle"
+        records = run_episodes(env, agent, p.target_episodes, reset_seeds=seeds, stall_guard=guard)
     elif method == "two-level-zero-shot":
         # π_ab alone: the abstract level always acts and keeps the transferred π_0.
         alone = _sarsa_config(p, task.seed, kappa=math.inf, transfer_kappa=math.inf)
+        if p.stall_guard:
+            alone = replace(alone, stall_guard=True)
         paths = source_outputs(replace(task, method=TRANSFER_METHOD, phase="source"))
         zero = TwoLevelSarsa.from_transfer(alone, *paths, vocabulary=NAVIGATION)
         records = zero.evaluate(env, p.target_episodes, greedy=False, reset_seeds=seeds)

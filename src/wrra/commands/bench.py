@@ -80,6 +80,11 @@ _PROTOCOL_OPTIONS: dict[str, tuple[str, dict[str, Any], str]] = {
     "threshold": ("--threshold", {"type": float}, "success rate that counts as learned"),
     "window": ("--window", {"type": positive_int}, "moving-average window in episodes"),
     "methods": ("--methods", {"nargs": "+", "metavar": "M"}, "methods to run"),
+    "stall_guard": (
+        "--stall-guard",
+        {"action": "store_const", "const": True},
+        "random, paper-policy and two-level-zero-shot act with the stall guard",
+    ),
 }
 _TUPLES = ("target_families", "target_layouts", "methods")
 
