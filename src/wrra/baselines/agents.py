@@ -22,6 +22,7 @@ from wrra.errors import LayoutError
 from wrra.navigation.vocabulary import EXPLORATION, FIND_DOOR
 from wrra.relational.logic import Atom, Situation
 from wrra.relational.records import EpisodeRecord
+from wrra.relational.stall import unstalled
 
 __all__ = [
     "OracleAgent",
@@ -186,8 +187,8 @@ def run_episodes(
         before = None
         while not (terminated or truncated):
             valid = tuple(info["valid_behaviors"])
-            if stall_guard and actions and situation == before:
-                valid = tuple(a for a in valid if a != actions[-1]) or valid
+            if stall_guard and actions:
+                valid = tuple(unstalled(valid, situation, before, actions[-1]))
             before = situation
             behavior = agent(env, situation, valid)
             actions.append(behavior)

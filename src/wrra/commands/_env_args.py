@@ -28,10 +28,10 @@ def add_env_arguments(parser: argparse.ArgumentParser, default_family: str | Non
     parser.add_argument(
         "--world-preset",
         choices=tuple(NOISE_PRESETS),
-        default="ideal",
+        default=None,
         metavar="PRESET",
-        help="sensor-noise preset: " + ", ".join(NOISE_PRESETS) + " (ideal; the transfer "
-        "benchmark runs realistic)",
+        help="sensor-noise preset: " + ", ".join(NOISE_PRESETS) + " (HouseEnv's default, "
+        "noise-free; the transfer benchmark runs realistic)",
     )
     parser.set_defaults(_default_family=default_family)
 

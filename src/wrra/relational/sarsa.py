@@ -68,6 +68,7 @@ from wrra.relational.policy import (
     save_q_abstract,
 )
 from wrra.relational.records import EpisodeRecord
+from wrra.relational.stall import unstalled
 from wrra.relational.vocabulary import Vocabulary
 
 __all__ = ["Decision", "TwoLevelSarsa"]
@@ -593,10 +594,8 @@ class TwoLevelSarsa:
             valid = _valid(env, obs, info)
             if learning and not self._trace:
                 return self.begin(obs, valid)
-            if guard and self._trace and obs == before[0]:
-                # The last behavior left the situation as it was: try another one.
-                others = [a for a in valid if a != self._trace[-1][0]]
-                valid = others or valid
+            if guard and self._trace:
+                valid = unstalled(valid, obs, before[0], self._trace[-1][0])
             before[0] = obs
             action, from_abstract = self._choose(obs, valid, greedy)
             self._trace.append((action, from_abstract))
