@@ -3,6 +3,7 @@ room of the target class."""
 
 from __future__ import annotations
 
+import json
 from dataclasses import replace
 
 import pytest
@@ -12,6 +13,7 @@ from wrra.bench.solvability import (
     HouseResult,
     SolvabilityReport,
     format_report,
+    run_layout_solvability,
     run_solvability,
 )
 from wrra.cli import main
@@ -21,6 +23,7 @@ from wrra.envs.house_env import HouseEnv
 from wrra.envs.oracle import oracle_route
 from wrra.envs.presets import PRESETS, load_preset
 from wrra.envs.world import World
+from wrra.errors import ConfigError
 
 
 @pytest.mark.parametrize("name", PRESETS)
@@ -122,3 +125,59 @@ def test_a_rejected_draw_is_counted_with_its_faults(monkeypatch):
     assert rejected.reason.startswith("target: no room of class")
     assert "holds no object" in rejected.reason
     assert report.counts("oracle") == {"solved": 0, "rejected": 1, "failed": 0}
+
+
+def _narrow_door_file(tmp_path):
+    """The paper house with door d1 narrower than the robot can pass."""
+    from wrra.envs.dimensions import MIN_DOOR_WIDTH
+    from wrra.envs.layout_json import layout_to_json
+
+    paper = load_preset("paper")
+    doors = tuple(replace(d, width=MIN_DOOR_WIDTH / 2) if d.id == "d1" else d for d in paper.doors)
+    path = tmp_path / "narrow.json"
+    path.write_text(json.dumps(layout_to_json(replace(paper, doors=doors))), encoding="utf-8")
+    return path
+
+
+def test_given_layouts_are_tried_or_rejected_with_their_faults(tmp_path):
+    path = _narrow_door_file(tmp_path)
+    report = run_layout_solvability(["paper", path])
+    assert report.family == "" and report.houses == 2
+    assert report.counts("oracle") == {"solved": 1, "rejected": 1, "failed": 0}
+    (rejected,) = report.rejected
+    assert rejected.house == 1 and rejected.name == str(path)
+    assert "d1" in rejected.reason and "doors[" in rejected.reason
+    assert {r.name for r in report.results if r.agent} == {"paper"}
+    assert "Solvability of 2 given layouts, 'ideal' sensors" in format_report(report)
+
+
+def test_the_world_preset_reaches_every_episode(monkeypatch):
+    import wrra.bench.solvability as solvability
+
+    seen = []
+
+    class Recording(HouseEnv):
+        def __init__(self, *args, world_config=None, **kwargs):
+            seen.append(world_config)
+            super().__init__(*args, world_config=world_config, **kwargs)
+
+    monkeypatch.setattr(solvability, "HouseEnv", Recording)
+    report = run_solvability("eval", 1, world_preset="realistic")
+    assert seen == ["realistic"] and report.world_preset == "realistic"
+    assert "'realistic' sensors" in format_report(report)
+    with pytest.raises(ConfigError, match="world_preset: unknown preset 'foggy'"):
+        run_layout_solvability(["paper"], world_preset="foggy")
+    with pytest.raises(ConfigError, match="at least one layout"):
+        run_layout_solvability([])
+
+
+def test_command_takes_layout_files_and_refuses_a_missing_one(tmp_path, capsys):
+    path = _narrow_door_file(tmp_path)
+    assert main(["bench", "solvability", "--layout", "paper", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "| oracle | 1 | 1 | 0 |" in out and f"- house 1 ({path}):" in out
+    missing = tmp_path / "missing.json"
+    assert main(["bench", "solvability", "--layout", "paper", str(missing)]) == 2
+    assert f"nor a file: {missing}" in capsys.readouterr().err
+    assert main(["bench", "solvability", "--layout", "paper", "--houses", "3"]) == 2
+    assert "--houses goes with --family" in capsys.readouterr().err

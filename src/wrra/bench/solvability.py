@@ -9,19 +9,27 @@ faults (each naming the place). Every valid house gets one episode of the oracle
 (:class:`~wrra.baselines.agents.OracleAgent`) and one of the paper's hand-written
 policy in :class:`~wrra.envs.house_env.HouseEnv`; an episode that does not reach the
 target room counts as *failed*, with the house and the reason (the last behavior
-failure, or how the episode ended). ``wrra bench solvability`` prints the report.
+failure, or how the episode ended). :func:`run_layout_solvability` does the same for
+a user's own houses (files or presets), and both take a sensor-noise preset, so that
+"valid means solvable" can be checked under the noise a benchmark runs.
+``wrra bench solvability`` prints the report.
 """
 
 from __future__ import annotations
 
+import os
 from collections import Counter
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 from wrra.baselines.agents import OracleAgent, PolicyAgent
+from wrra.envs.config import NOISE_PRESETS
 from wrra.envs.generator import FAMILIES, draw_layout
 from wrra.envs.house_env import HouseEnv
-from wrra.errors import LayoutError
+from wrra.envs.layout_types import HouseLayout
+from wrra.envs.presets import load_layout
+from wrra.errors import ConfigError, LayoutError
 from wrra.markdown import markdown_table
 from wrra.navigation.paper_policy import PaperPolicy
 
@@ -30,6 +38,7 @@ __all__ = [
     "HouseResult",
     "SolvabilityReport",
     "format_report",
+    "run_layout_solvability",
     "run_solvability",
 ]
 
@@ -42,8 +51,10 @@ class HouseResult:
     """How one agent did in one house.
 
     Attributes:
-        house: The house's seed in its family.
-        name: The layout's name (empty when the generator rejected the house).
+        house: The house's seed in its family, or its position in a list of layouts
+            (also the seed of its episodes).
+        name: The layout's name (for a generated house the generator rejected, empty;
+            for a file that does not load, the path as given).
         agent: ``"oracle"`` or ``"paper"``; ``""`` for a rejected house.
         status: ``"solved"``, ``"rejected"`` or ``"failed"``.
         reason: Why the house was rejected or the episode failed; empty when solved.
@@ -60,11 +71,20 @@ class HouseResult:
 
 @dataclass(frozen=True, slots=True)
 class SolvabilityReport:
-    """Every house's results in a family."""
+    """Every house's results in a family, or in a list of layouts.
+
+    Attributes:
+        family: The generator family; empty for a user's list of layouts.
+        houses: How many houses were tried.
+        results: Each house's rejection, or each agent's episode in it.
+        world_preset: The sensor-noise preset the episodes ran under (``"ideal"``:
+            HouseEnv's noise-free default).
+    """
 
     family: str
     houses: int
     results: tuple[HouseResult, ...]
+    world_preset: str = "ideal"
 
     def counts(self, agent: str) -> dict[str, int]:
         """Solved, rejected and failed houses for ``agent``."""
@@ -100,8 +120,44 @@ def _episode(env: Any, agent: Any, seed: int) -> tuple[bool, str, int]:
     return False, end + (f" (last failure {last_failure})" if last_failure else ""), steps
 
 
+def _tried(
+    draws: Iterator[tuple[int, str, Callable[[], HouseLayout]]],
+    max_behaviors: int,
+    world_preset: str | None,
+) -> list[HouseResult]:
+    """Each house rejected with its faults, or each agent's episode in it."""
+    results: list[HouseResult] = []
+    for house, label, draw in draws:
+        try:
+            layout = draw()
+        except LayoutError as exc:
+            results.append(HouseResult(house, label, "", "rejected", "; ".join(exc.faults)))
+            continue
+        env = HouseEnv(layout=layout, max_behaviors=max_behaviors, world_config=world_preset)
+        agents = {"oracle": OracleAgent(), "paper": PolicyAgent(PaperPolicy(), seed=house)}
+        for name in AGENTS:
+            ok, reason, steps = _episode(env, agents[name], seed=house)
+            status = "solved" if ok else "failed"
+            results.append(HouseResult(house, layout.name, name, status, reason, steps))
+        env.close()
+    return results
+
+
+def _checked_preset(world_preset: str | None) -> str | None:
+    if world_preset is not None and world_preset not in NOISE_PRESETS:
+        raise ConfigError(
+            f"world_preset: unknown preset {world_preset!r} (presets: {', '.join(NOISE_PRESETS)})"
+        )
+    return world_preset
+
+
 def run_solvability(
-    family: str, houses: int, *, start: int = 0, max_behaviors: int = 60
+    family: str,
+    houses: int,
+    *,
+    start: int = 0,
+    max_behaviors: int = 60,
+    world_preset: str | None = None,
 ) -> SolvabilityReport:
     """Run the oracle and the paper policy on houses ``start .. start + houses - 1``.
 
@@ -110,42 +166,76 @@ def run_solvability(
         houses: How many houses.
         start: The first house's seed.
         max_behaviors: The episode's behavior limit.
+        world_preset: A sensor-noise preset (:data:`wrra.envs.config.NOISE_PRESETS`);
+            ``None`` is HouseEnv's noise-free default.
 
     Raises:
         LayoutError: ``family`` is not a generator family.
+        ConfigError: ``world_preset`` is not a preset.
     """
 
     if family not in FAMILIES:
         raise LayoutError(f"family: unknown family {family!r} (families: {', '.join(FAMILIES)})")
-    results: list[HouseResult] = []
-    for house in range(start, start + houses):
-        try:
-            layout = draw_layout(house, family=family)
-            layout.validate()
-        except LayoutError as exc:
-            results.append(HouseResult(house, "", "", "rejected", "; ".join(exc.faults)))
-            continue
-        env = HouseEnv(layout=layout, max_behaviors=max_behaviors)
-        agents = {"oracle": OracleAgent(), "paper": PolicyAgent(PaperPolicy(), seed=house)}
-        for name in AGENTS:
-            ok, reason, steps = _episode(env, agents[name], seed=house)
-            status = "solved" if ok else "failed"
-            results.append(HouseResult(house, layout.name, name, status, reason, steps))
-        env.close()
-    return SolvabilityReport(family, houses, tuple(results))
+    preset = _checked_preset(world_preset)
+
+    def draw(seed: int) -> HouseLayout:
+        return draw_layout(seed, family=family).validate()
+
+    draws = ((h, "", lambda h=h: draw(h)) for h in range(start, start + houses))
+    results = _tried(draws, max_behaviors, preset)
+    return SolvabilityReport(family, houses, tuple(results), preset or "ideal")
+
+
+def run_layout_solvability(
+    layouts: Sequence[str | os.PathLike[str] | HouseLayout],
+    *,
+    max_behaviors: int = 60,
+    world_preset: str | None = None,
+) -> SolvabilityReport:
+    """Run the oracle and the paper policy in each of a user's houses.
+
+    A file that does not load, or a layout that does not validate, counts as
+    rejected with its faults; the others are tried as generated houses are. House
+    ``i``'s episodes are reset with seed ``i``.
+
+    Args:
+        layouts: Layout JSON files, preset names or layouts.
+        max_behaviors: The episode's behavior limit.
+        world_preset: A sensor-noise preset; ``None`` is HouseEnv's noise-free default.
+
+    Raises:
+        ConfigError: ``world_preset`` is not a preset, or no layout was given.
+    """
+    if not layouts:
+        raise ConfigError("layouts: give at least one layout file or preset name")
+    preset = _checked_preset(world_preset)
+    draws = (
+        (
+            i,
+            spec.name if isinstance(spec, HouseLayout) else os.fspath(spec),
+            lambda spec=spec: load_layout(spec),
+        )
+        for i, spec in enumerate(layouts)
+    )
+    results = _tried(draws, max_behaviors, preset)
+    return SolvabilityReport("", len(layouts), tuple(results), preset or "ideal")
 
 
 def format_report(report: SolvabilityReport) -> str:
     """The counts per agent, then each rejected house and each failure."""
     rows = [[agent, *map(str, report.counts(agent).values())] for agent in AGENTS]
+    what = f"{report.family!r} houses" if report.family else "given layouts"
     lines = [
-        f"Solvability of {report.houses} {report.family!r} houses",
+        f"Solvability of {report.houses} {what}, {report.world_preset!r} sensors",
         "",
         markdown_table(["agent", "solved", "rejected", "failed"], rows),
     ]
     if report.rejected:
         lines += ["", "Rejected:"]
-        lines += [f"- house {r.house}: {r.reason}" for r in report.rejected]
+        lines += [
+            f"- house {r.house}{f' ({r.name})' if r.name else ''}: {r.reason}"
+            for r in report.rejected
+        ]
     if report.failures:
         lines += ["", "Failed:"]
         lines += [f"- {r.agent}, house {r.house} ({r.name}): {r.reason}" for r in report.failures]

@@ -11,6 +11,7 @@ import argparse
 import dataclasses
 import json
 import math
+from pathlib import Path
 from typing import Any
 
 from wrra.bench.learning import (
@@ -21,13 +22,13 @@ from wrra.bench.learning import (
 )
 from wrra.bench.protocol import TransferProtocol
 from wrra.bench.runner import BACKENDS
-from wrra.bench.solvability import format_report, run_solvability
+from wrra.bench.solvability import format_report, run_layout_solvability, run_solvability
 from wrra.bench.transfer import run_transfer_benchmark
 from wrra.commands._checks import check_output_dir, non_negative_int, positive_int
 from wrra.commands.bench_perception import add_perception_parser, run_perception_command
 from wrra.envs.bench import run_world_benchmark
 from wrra.envs.config import NOISE_PRESETS
-from wrra.envs.presets import load_layout
+from wrra.envs.presets import PRESETS, load_layout
 from wrra.errors import CommandError, ConfigError, LayoutError, WrraError
 from wrra.kb.bench import format_table, run_kb_benchmark
 from wrra.markdown import markdown_table
@@ -226,11 +227,27 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     world.add_argument(
         "--vector-steps", type=int, default=200, help="env steps for the AsyncVectorEnv rows"
     )
-    sol = sub.add_parser("solvability", help="generated houses: solved, rejected, failed")
-    sol.add_argument("--family", required=True, help="a generator family (train, eval, ...)")
-    sol.add_argument("--houses", type=positive_int, default=100, help="houses (default 100)")
-    sol.add_argument("--start", type=non_negative_int, default=0, help="first house's seed")
+    sol = sub.add_parser(
+        "solvability", help="generated or your own houses: solved, rejected, failed"
+    )
+    where = sol.add_mutually_exclusive_group(required=True)
+    where.add_argument("--family", help="a generator family (train, eval, ...)")
+    where.add_argument(
+        "--layout",
+        nargs="+",
+        metavar="FILE",
+        help="your own houses: layout JSON files or preset names",
+    )
+    sol.add_argument("--houses", type=positive_int, help="with --family: houses (default 100)")
+    sol.add_argument("--start", type=non_negative_int, help="with --family: first house's seed (0)")
     sol.add_argument("--max-behaviors", type=positive_int, default=60)
+    sol.add_argument(
+        "--world-preset",
+        choices=tuple(NOISE_PRESETS),
+        default=None,
+        metavar="PRESET",
+        help="sensor-noise preset: " + ", ".join(NOISE_PRESETS) + " (default: noise-free)",
+    )
     add_perception_parser(sub)
     sarsa = sub.add_parser("sarsa", help="SARSA step cost against a plain reference")
     sarsa.add_argument("--steps", type=positive_int, default=20000)
@@ -306,6 +323,36 @@ def _learning(args: argparse.Namespace) -> int:
     return 1 if report.figures["failed_runs"] else 0
 
 
+def _solvability(args: argparse.Namespace) -> int:
+    if args.layout is not None:
+        for flag, value in (("--houses", args.houses), ("--start", args.start)):
+            if value is not None:
+                raise CommandError(f"{flag} goes with --family, not with --layout")
+        # A missing file is a typo to fix before any run, not a house to reject.
+        missing = [f for f in args.layout if f not in PRESETS and not Path(f).is_file()]
+        if missing:
+            raise CommandError(
+                f"--layout: neither a preset ({', '.join(PRESETS)}) nor a file: "
+                + ", ".join(missing)
+            )
+        report = run_layout_solvability(
+            args.layout, max_behaviors=args.max_behaviors, world_preset=args.world_preset
+        )
+    else:
+        try:
+            report = run_solvability(
+                args.family,
+                100 if args.houses is None else args.houses,
+                start=args.start or 0,
+                max_behaviors=args.max_behaviors,
+                world_preset=args.world_preset,
+            )
+        except LayoutError as exc:
+            raise CommandError(str(exc)) from exc
+    print(format_report(report))
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
     name = args.bench_command
     if name == "transfer":
@@ -321,14 +368,7 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(rows, indent=2) if args.json else _table(rows))
         return 0
     if name == "solvability":
-        try:
-            report = run_solvability(
-                args.family, args.houses, start=args.start, max_behaviors=args.max_behaviors
-            )
-        except LayoutError as exc:
-            raise CommandError(str(exc)) from exc
-        print(format_report(report))
-        return 0
+        return _solvability(args)
     if name == "perception":
         return run_perception_command(args)
     cost = sarsa_step_cost(args.steps)
