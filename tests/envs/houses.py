@@ -82,3 +82,38 @@ def two_doors(objects=(), start=(2.0, 2.0, math.pi)) -> HouseLayout:
         Start("a", start),
         "Kitchen",
     )
+
+
+def island_house() -> HouseLayout:
+    """A 6 m square dining room filled by a 2.6 m by 4.4 m table, doors in the middle
+    of its west and east walls: the way between them goes round the table's ends,
+    0.8 m wide, farther from the straight line than a short plan window reaches.
+
+    ::
+
+        +----+------------------+-------+
+        |    |    +--------+    |       |
+        |    d1   | table  |    d2      |
+        |    |    +--------+    |       |
+        +----+------------------+-------+
+        0    2                  8       11
+    """
+    return HouseLayout(
+        "island",
+        (
+            Room("west", "Hallway", Rect(0, 0, 2, 6)),
+            Room("dining", "DiningRoom", Rect(2, 0, 8, 6)),
+            Room("east", "Kitchen", Rect(8, 0, 11, 6)),
+        ),
+        (
+            Door("d1", ("west", "dining"), (2.0, 3.0), 0.8),
+            Door("d2", ("dining", "east"), (8.0, 3.0), 0.8),
+        ),
+        (
+            HouseObject("table1", "DiningTable", "dining", (5.0, 3.0, 0.0), (2.6, 4.4)),
+            HouseObject("rack1", "CoatRack", "west", (1.0, 5.6, 0.0), (0.4, 0.4)),
+            HouseObject("fridge1", "Refrigerator", "east", (10.55, 0.45, 0.0), (0.7, 0.7)),
+        ),
+        Start("west", (1.0, 1.0, math.pi / 2)),
+        "Kitchen",
+    ).validate()

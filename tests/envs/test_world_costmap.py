@@ -92,12 +92,25 @@ def test_a_noisy_reading_near_the_range_is_no_obstacle():
     assert m.frontier((0.0, 0.0), [], 4.0) == pytest.approx((5.0, 0.0))
 
 
+def _box(m, half=3.0):
+    """Close the square ``[-half, half]²`` with walls: no way round its inner walls."""
+    for a, b, c, d in (
+        (-half, -half, half, -half),
+        (-half, half, half, half),
+        (-half, -half, -half, half),
+        (half, -half, half, half),
+    ):
+        m.add_hits(wall(a, b, c, d))
+    return m
+
+
 def _gap_map(gap):
-    """A wall across y = 0 from x = -3 to 3 with a ``gap`` wide opening at x = 0."""
+    """A closed 6 m square room halved by a wall across y = 0 with a ``gap`` wide
+    opening at x = 0."""
     m = LocalMap(0.3, 0.27)
     m.add_hits(wall(-3.0, 0.0, -gap / 2, 0.0))
     m.add_hits(wall(gap / 2, 0.0, 3.0, 0.0))
-    return m
+    return _box(m)
 
 
 def test_a_gap_at_the_narrowest_door_width_is_planned_through_its_middle():
@@ -127,8 +140,40 @@ def test_without_a_lethal_radius_the_inflation_is_a_wall():
     m = LocalMap(0.3)
     m.add_hits(wall(-3.0, 0.0, -0.3, 0.0))
     m.add_hits(wall(0.3, 0.0, 3.0, 0.0))
+    _box(m)
     assert m.plan((0.0, -2.0), (0.0, 2.0)) is None  # the 0.6 m gap is within it
     assert _gap_map(0.6).plan((0.0, -2.0), (0.0, 2.0)) is not None
+
+
+def test_a_wall_open_at_its_ends_is_planned_round_beyond_the_window_margin():
+    # Unseen space is free: with no wall to close them, the way round the wall's far
+    # ends (3 m out, beyond the 2 m margin of the first window) is a plan.
+    m = LocalMap(0.3, 0.27)
+    m.add_hits(wall(-3.0, 0.0, -0.2, 0.0))
+    m.add_hits(wall(0.2, 0.0, 3.0, 0.0))
+    route = m.plan((0.0, -0.5), (0.0, 0.5))
+    assert route is not None and route[-1] == (0.0, 0.5)
+    assert max(abs(x) for x, _ in route) > 3.0
+
+
+def test_the_way_round_a_table_in_the_room_middle_is_found():
+    # A 6 m square room filled by a 2.6 m by 4.4 m table: the only ways from one
+    # side to the other pass 0.8 m from the walls, farther out than the plan
+    # window's margin around the start and the goal.
+    m = _box(LocalMap(0.3, 0.27))
+    m.add_hits(wall(-1.3, -2.2, 1.3, -2.2))
+    m.add_hits(wall(-1.3, 2.2, 1.3, 2.2))
+    m.add_hits(wall(-1.3, -2.2, -1.3, 2.2))
+    m.add_hits(wall(1.3, -2.2, 1.3, 2.2))
+    start, goal = (-2.2, 0.0), (2.2, 0.0)
+    route = m.plan(start, goal)
+    assert route is not None and route[-1] == goal
+    hits = m.points
+    for p, q in itertools.pairwise(np.concatenate([[start], route])):
+        for t in np.linspace(0.0, 1.0, 80):
+            x, y = p + t * (q - p)
+            assert np.hypot(hits[:, 0] - x, hits[:, 1] - y).min() > 0.27 - 0.02
+    assert max(abs(y) for _, y in route) > 2.2  # round the table's end, not through it
 
 
 def test_the_depth_before_a_door_is_the_nearest_hit_on_its_axis():

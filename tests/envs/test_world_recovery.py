@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from houses import hallway_house, kitchen_house, two_doors
+from houses import hallway_house, island_house, kitchen_house, two_doors
 
 from wrra.baselines.agents import OracleAgent, run_episodes
 from wrra.envs import hlc
@@ -143,6 +143,14 @@ def test_the_oracle_solves_the_long_kitchen_and_the_long_hallway():
         assert record.success, layout.name
 
 
+@pytest.mark.parametrize("preset", ["ideal", "realistic"])
+def test_the_oracle_goes_round_a_table_that_fills_the_room(preset):
+    env = HouseEnv(layout=island_house(), world_config=preset)
+    records = run_episodes(env, OracleAgent(), 2, reset_seeds=[0, 1])
+    assert all(r.success for r in records), [[str(a) for a in r.actions] for r in records]
+    assert all("goToDoor(d2)" in map(str, r.actions) for r in records)
+
+
 def test_the_oracle_passes_doors_of_the_smallest_valid_width():
     layout = kitchen_house()
     narrow = tuple(dataclasses.replace(d, width=MIN_DOOR_WIDTH) for d in layout.doors)
@@ -178,9 +186,17 @@ def test_the_oracle_solves_generated_houses_with_noisy_cameras_and_laser():
     assert all(r.success for r in records)
 
 
-# A phantom wall (hits of a scan taken from a pose the odometry has drifted from)
-# across the room and beyond, between the robot and door d1, where nothing stands.
-PHANTOM = np.array([[3.0, y] for y in np.arange(-3.0, 7.01, 0.05)])
+# A phantom pen (hits of scans taken from poses the odometry has drifted from) round
+# the robot at (2, 2), between it and door d1, where nothing stands: no way round it.
+_SIDE = np.arange(1.0, 3.001, 0.05)
+PHANTOM = np.concatenate(
+    [
+        np.stack([np.full_like(_SIDE, 3.0), _SIDE], 1),
+        np.stack([np.full_like(_SIDE, 1.0), _SIDE], 1),
+        np.stack([_SIDE, np.full_like(_SIDE, 1.0)], 1),
+        np.stack([_SIDE, np.full_like(_SIDE, 3.0)], 1),
+    ]
+)
 
 
 def test_phantom_obstacles_are_cleared_before_no_route():

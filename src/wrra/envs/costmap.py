@@ -50,6 +50,10 @@ LETHAL_MARGIN_M = 0.02
 _INFLATED_COST = 10.0
 #: Margin in metres of free space kept around the robot and the goal in a plan's window.
 _WINDOW_PAD_M = 2.0
+#: When that window holds no path, the plan widens to the obstacles sensed within this
+#: many metres (per axis) of the robot or the goal: a room's walls, bounded so that
+#: hits seen far through a door gap do not make the grid huge.
+_WIDE_WINDOW_M = 15.0
 #: Wall hits within this ring (metres) around a door's centre fit the wall's direction.
 _WALL_RING_M = (0.4, 1.6)
 #: A hit lies on the fitted wall line when it is this close (metres).
@@ -493,10 +497,37 @@ class LocalMap:
         if self.clear(start, goal, exempt):
             return (goal,)
         window = self._window([start, goal])
+        way = self._plan_in(window, start, goal)
+        if way is None:
+            # The way round may lie farther out than the window's margin, as round a
+            # table that fills a room's middle: plan again over all that was sensed
+            # here, as move_base's global planner plans over its whole costmap.
+            wide = self._sensed_window(start, goal)
+            if wide != window:
+                way = self._plan_in(wide, start, goal)
+        return way
+
+    def _plan_in(
+        self, window: tuple[int, int, int, int], start: Point, goal: Point
+    ) -> tuple[Point, ...] | None:
         way = self._plan_on(window, start, goal, self.distance_grid(window), self.inflation_m)
         if way is None and self.lethal_m < self.inflation_m:
             way = self._plan_on(window, start, goal, self.hit_distance_grid(window), self.lethal_m)
         return way
+
+    def _sensed_window(self, start: Point, goal: Point) -> tuple[int, int, int, int]:
+        """The plan window around ``start``, ``goal`` and every obstacle point
+        sensed within :data:`_WIDE_WINDOW_M` of either, with the usual margin."""
+        pts = self.points
+        corners = [start, goal]
+        if len(pts):
+            near = (np.abs(pts - start).max(axis=1) <= _WIDE_WINDOW_M) | (
+                np.abs(pts - goal).max(axis=1) <= _WIDE_WINDOW_M
+            )
+            if near.any():
+                lo, hi = pts[near].min(axis=0), pts[near].max(axis=0)
+                corners += [(float(lo[0]), float(lo[1])), (float(hi[0]), float(hi[1]))]
+        return self._window(corners)
 
     def _plan_on(
         self,
