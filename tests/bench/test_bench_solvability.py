@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import replace
+from pathlib import Path
 
 import pytest
 
@@ -181,3 +182,14 @@ def test_command_takes_layout_files_and_refuses_a_missing_one(tmp_path, capsys):
     assert f"nor a file: {missing}" in capsys.readouterr().err
     assert main(["bench", "solvability", "--layout", "paper", "--houses", "3"]) == 2
     assert "--houses goes with --family" in capsys.readouterr().err
+
+
+def test_the_oracle_solves_every_hand_made_benchmark_house():
+    # Houses written by hand in shapes the generator does not draw: a table filling a
+    # room, shelves hiding a hallway's far door, 1 m corridors, doors at corners, ...
+    houses = sorted((Path(__file__).parents[2] / "benchmarks" / "houses").glob("*.json"))
+    assert len(houses) >= 10
+    report = run_layout_solvability(houses)
+    assert report.counts("oracle") == {"solved": len(houses), "rejected": 0, "failed": 0}, [
+        (r.name, r.reason) for r in report.results if r.status != "solved"
+    ]

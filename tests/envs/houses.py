@@ -117,3 +117,39 @@ def island_house() -> HouseLayout:
         Start("west", (1.0, 1.0, math.pi / 2)),
         "Kitchen",
     ).validate()
+
+
+def chicane_house() -> HouseLayout:
+    """A 2 m by 12 m hallway with shelves from both walls in turn, leaving 0.69 m
+    passages: from its near end the laser takes the second shelf's face for the
+    hallway's end wall, and the door at the far end (to the target) is out of sight.
+
+    ::
+
+        +-----+--d1-+----------------------+
+        |     |          |s2|              |
+        |     |   |s1|   +--+         rack d2  bedroom
+        +-----+---+--+---------------------+
+        0           5     7                12
+    """
+    return HouseLayout(
+        "chicane",
+        (
+            Room("hall", "Hallway", Rect(0, 0, 12, 2)),
+            Room("living", "LivingRoom", Rect(0, 2, 4, 6)),
+            Room("bedroom", "BedRoom", Rect(12, 0, 15, 4)),
+        ),
+        (
+            Door("d1", ("hall", "living"), (2.0, 2.0), 0.8),
+            Door("d2", ("hall", "bedroom"), (12.0, 1.0), 0.8),
+        ),
+        (
+            HouseObject("shelf1", "Bookshelf", "hall", (5.0, 0.66, 0.0), (0.6, 1.2)),
+            HouseObject("shelf2", "Bookshelf", "hall", (7.0, 1.34, 0.0), (0.6, 1.2)),
+            HouseObject("rack1", "CoatRack", "hall", (9.0, 0.46, 0.0), (0.4, 0.8)),
+            HouseObject("sofa1", "Sofa", "living", (0.5, 5.1, 0.0), (0.9, 1.6)),
+            HouseObject("bed1", "Bed", "bedroom", (14.3, 3.2, 0.0), (1.2, 1.4)),
+        ),
+        Start("living", (2.0, 4.0, -math.pi / 2)),
+        "BedRoom",
+    ).validate()

@@ -182,3 +182,73 @@ def test_the_depth_before_a_door_is_the_nearest_hit_on_its_axis():
     m.add_hits(wall(0.6, 0.0, 0.6, 3.0))  # a side wall beside the axis
     assert m.depth((0.0, 0.0), (0.0, 1.0), 0.25, 0.2) == pytest.approx(0.95)
     assert m.depth((0.0, 0.0), (0.0, -1.0), 0.25, 0.2) == math.inf
+
+
+def _ranges(pose, angles, boxes, max_range):
+    """Laser ranges from ``pose`` to the nearest edge of axis-aligned ``boxes``."""
+    out = np.full(len(angles), max_range)
+    for k, a in enumerate(pose[2] + angles):
+        dx, dy = math.cos(a), math.sin(a)
+        for x0, y0, x1, y1 in boxes:
+            for t in (
+                (x0 - pose[0]) / dx if dx else math.inf,
+                (x1 - pose[0]) / dx if dx else math.inf,
+                (y0 - pose[1]) / dy if dy else math.inf,
+                (y1 - pose[1]) / dy if dy else math.inf,
+            ):
+                x, y = pose[0] + t * dx, pose[1] + t * dy
+                if 0 < t < out[k] and x0 - 1e-9 <= x <= x1 + 1e-9 and y0 - 1e-9 <= y <= y1 + 1e-9:
+                    out[k] = t
+    return out
+
+
+# A 4 m square room (walls as thin boxes) with a block from its south wall to y = 0.5.
+_ROOM = [
+    (-2.1, -2.1, 2.1, -2.0),
+    (-2.1, 2.0, 2.1, 2.1),
+    (-2.1, -2.1, -2.0, 2.1),
+    (2.0, -2.1, 2.1, 2.1),
+]
+_BLOCK = (-0.3, -2.0, 0.3, 0.5)
+_ANGLES = np.linspace(-math.pi / 2, math.pi / 2, 45)
+
+
+def _turn_around(m, xy, boxes, max_range=5.0):
+    """Four scans a quarter turn apart at ``xy``, as a full turn takes."""
+    for heading in (0.0, math.pi / 2, math.pi, -math.pi / 2):
+        pose = (*xy, heading)
+        m.add_scan(pose, _ANGLES, _ranges(pose, _ANGLES, boxes, max_range), max_range)
+    return [xy]
+
+
+def test_a_scan_shows_free_the_cells_in_its_fan_short_of_what_it_hit():
+    m = LocalMap(0.3, 0.27)
+    m.add_scan((0.0, 0.0, 0.0), _ANGLES, np.full(45, 2.0), 5.0)
+    window = (-30, -30, 30, 30)  # cells of [-3, 3]²
+    seen = m.seen_free(window)
+
+    def at(x, y):
+        return bool(seen[math.floor(y / 0.1) + 30, math.floor(x / 0.1) + 30])
+
+    assert at(1.0, 0.0) and at(0.5, 1.2) and at(1.8, 0.0)
+    assert not at(2.5, 0.0)  # beyond the hits
+    assert not at(-1.0, 0.0)  # behind the scanner: outside its half-turn fan
+
+
+def test_the_space_a_block_hides_is_a_hidden_frontier_until_seen():
+    boxes = [*_ROOM, _BLOCK]
+    m = LocalMap(0.3, 0.27)
+    looked = _turn_around(m, (-1.3, -1.3), boxes)
+    assert m.frontier((-1.3, -1.3), looked, 4.0) is None  # every beam met a wall
+    point = m.hidden_frontier((-1.3, -1.3), looked, 4.0)
+    assert point is not None
+    # At the edge of the block's shadow, which starts at its north-west corner.
+    assert point[0] > -0.8 and point[1] > 0.3
+    looked += _turn_around(m, (1.2, 1.2), boxes)  # the far side, seen at last
+    assert m.hidden_frontier((1.2, 1.2), looked, 4.0) is None
+
+
+def test_an_open_room_hides_nothing():
+    m = LocalMap(0.3, 0.27)
+    looked = _turn_around(m, (0.0, 0.0), _ROOM)
+    assert m.hidden_frontier((0.0, 0.0), looked, 4.0) is None

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from houses import hallway_house, island_house, kitchen_house, two_doors
+from houses import chicane_house, hallway_house, island_house, kitchen_house, two_doors
 
 from wrra.baselines.agents import OracleAgent, run_episodes
 from wrra.envs import hlc
@@ -149,6 +149,29 @@ def test_the_oracle_goes_round_a_table_that_fills_the_room(preset):
     records = run_episodes(env, OracleAgent(), 2, reset_seeds=[0, 1])
     assert all(r.success for r in records), [[str(a) for a in r.actions] for r in records]
     assert all("goToDoor(d2)" in map(str, r.actions) for r in records)
+
+
+@pytest.mark.parametrize("preset", ["ideal", "realistic"])
+def test_the_oracle_finds_the_door_that_shelves_hide(preset):
+    env = HouseEnv(layout=chicane_house(), world_config=preset)
+    records = run_episodes(env, OracleAgent(), 2, reset_seeds=[0, 1])
+    assert all(r.success for r in records), [[str(a) for a in r.actions] for r in records]
+
+
+def test_the_second_door_search_in_vain_looks_behind_the_furniture():
+    world = World(chicane_house())
+    robot = Controller(world)
+    assert robot.find_door().succeeded  # d1, from the living room
+    assert robot.go_to_door("d1").succeeded
+    assert robot.pass_door("d1").succeeded
+    assert robot.explore().succeeded
+    first = robot.find_door(ignore=frozenset({"d1"}))
+    assert first.failure == "no_door"
+    assert not robot.place.hidden_searched and robot.place.no_door_failures == 1
+    second = robot.find_door(ignore=frozenset({"d1"}))
+    assert second.succeeded, second.message
+    assert robot.place.hidden_searched
+    assert "d2" in second.doors_seen
 
 
 def test_the_oracle_passes_doors_of_the_smallest_valid_width():

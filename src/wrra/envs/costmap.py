@@ -60,6 +60,8 @@ _WALL_RING_M = (0.4, 1.6)
 _WALL_INLIER_M = 0.08
 #: A hit this far (metres) behind a door's wall line lies in the next place.
 _BEHIND_DOOR_M = 0.15
+#: A hidden frontier is a run of at least this many metres of edge cells.
+_HIDDEN_EDGE_M = 0.8
 #: A door's wall is refitted once the map gained this many obstacle cells ...
 _REFIT_HITS = 20
 #: ... or the door's estimated centre moved this far (metres).
@@ -147,12 +149,18 @@ class LocalMap:
         self._points: np.ndarray = np.zeros((0, 2))
         self.doors: dict[str, DoorEstimate] = {}
         self._open: list[np.ndarray] = []
+        # Each scan as (x, y, heading, beam angles, beam reach): what it showed free.
+        self._scans: list[tuple[float, float, float, np.ndarray, np.ndarray]] = []
         #: Spots where a drive stalled (see :meth:`mark_blocked`).
         self.blocked: list[Point] = []
         #: Where the robot turned once around in this place.
         self.looked_from: list[Point] = []
         #: Set once every look point of this place was visited by a door search.
         self.surveyed = False
+        #: How many door searches here found no door.
+        self.no_door_failures = 0
+        #: Set once a door search looked behind this place's furniture.
+        self.hidden_searched = False
         self._grid_key: tuple[int, int, int, int, int] | None = None
         self._grid: np.ndarray = np.zeros((0, 0))
         self._hit_grid_key: tuple[int, int, int, int, int] | None = None
@@ -197,6 +205,7 @@ class LocalMap:
         ends[:, 0] = pose[0] + r * np.cos(a)
         ends[:, 1] = pose[1] + r * np.sin(a)
         n_hit = int(np.count_nonzero(hit))
+        self._scans.append((float(pose[0]), float(pose[1]), float(pose[2]), angles, r))
         if n_hit < len(hit):
             self._open.append(ends[~hit] if n_hit else ends)
         if n_hit:
@@ -219,6 +228,7 @@ class LocalMap:
         self._hits = []
         self._points = np.zeros((0, 2))
         self._open = []
+        self._scans = []
         self._walls = {}
         self._version += 1
         if self.blocked:
@@ -241,6 +251,10 @@ class LocalMap:
 
         points = move(self.points) if len(self.points) else self.points
         self._open = [move(np.concatenate(self._open))] if self._open else []
+        self._scans = [
+            (*(float(v) for v in move(np.array([x, y]))), h + dth, a, r)
+            for x, y, h, a, r in self._scans
+        ]
         self.blocked = (
             [tuple(map(float, q)) for q in move(np.array(self.blocked))] if (self.blocked) else []
         )
@@ -670,6 +684,85 @@ class LocalMap:
             return None
         k = int(np.argmin(np.hypot(ends[:, 0] - robot_xy[0], ends[:, 1] - robot_xy[1])))
         return (float(ends[k, 0]), float(ends[k, 1]))
+
+    def seen_free(self, window: tuple[int, int, int, int]) -> np.ndarray:
+        """Cells ``(ny, nx)`` of ``window`` that a laser scan of this place showed free:
+        inside a scan's fan, nearer than the nearer of the two beams around them
+        reached, by a cell (the beams are a few degrees apart, so a cell between two
+        counts as seen only as far as both went)."""
+        i0, j0, i1, j1 = window
+        seen = np.zeros((j1 - j0, i1 - i0), dtype=bool)
+        xs = (np.arange(i0, i1) + 0.5) * CELL_M
+        ys = (np.arange(j0, j1) + 0.5) * CELL_M
+        for x, y, heading, angles, reach in self._scans:
+            if len(angles) < 2:
+                continue
+            far = float(reach.max())
+            ci = slice(*np.searchsorted(xs, (x - far, x + far)))
+            cj = slice(*np.searchsorted(ys, (y - far, y + far)))
+            dx = xs[ci][None, :] - x
+            dy = ys[cj][:, None] - y
+            bearing = (np.arctan2(dy, dx) - heading + math.pi) % (2 * math.pi) - math.pi
+            k = np.clip(np.searchsorted(angles, bearing), 1, len(angles) - 1)
+            nearer = np.minimum(reach[k - 1], reach[k])
+            inside = (bearing >= angles[0]) & (bearing <= angles[-1])
+            seen[cj, ci] |= inside & (np.hypot(dx, dy) <= nearer - CELL_M)
+        return seen
+
+    def hidden_frontier(
+        self, robot_xy: Point, looked_from: list[Point], reach: float
+    ) -> Point | None:
+        """A free point beside the nearest space this place hides behind furniture,
+        if any: seen-free cells next to unseen cells that lie clear of every hit by
+        the inflation radius (room for the robot), within ``reach`` of where the
+        robot turned once around (so the laser would have seen them, were nothing in
+        the way) and inside the place's sensed extent; in runs of at least
+        :data:`_HIDDEN_EDGE_M`, away from the doors' far sides. ``None`` when there
+        is none. Unlike :meth:`frontier` (where beams ended in free space), this
+        finds what a furniture's shadow hides, as a hallway whose far part lies
+        behind shelves from both walls."""
+        ext = self.extent(robot_xy)
+        if ext is None or not looked_from or not self._scans:
+            return None
+        pad = 2 * CELL_M
+        window = (
+            math.floor((ext[0] - pad) / CELL_M),
+            math.floor((ext[1] - pad) / CELL_M),
+            math.ceil((ext[2] + pad) / CELL_M),
+            math.ceil((ext[3] + pad) / CELL_M),
+        )
+        seen = self.seen_free(window)
+        dist = self.distance_grid(window)
+        unseen = ~seen & (dist > self.inflation_m)
+        edge = seen & ndimage.binary_dilation(unseen) & (dist > self.lethal_m)
+        if not edge.any():
+            return None
+        labels, n = ndimage.label(edge, structure=np.ones((3, 3), dtype=bool))
+        sizes = np.bincount(labels.ravel(), minlength=n + 1)
+        # Runs shorter than this are the gaps between sparse hits on a wall seen
+        # at a grazing angle, not an opening into hidden space.
+        min_cells = math.ceil(_HIDDEN_EDGE_M / CELL_M)
+        i0, j0 = window[0], window[1]
+        jj, ii = np.nonzero(edge & (sizes[labels] >= min_cells))
+        if not len(jj):
+            return None
+        cells = np.stack([(i0 + ii + 0.5) * CELL_M, (j0 + jj + 0.5) * CELL_M], 1)
+        cells = self._here(cells, robot_xy)
+        inside = (
+            (cells[:, 0] >= ext[0])
+            & (cells[:, 0] <= ext[2])
+            & (cells[:, 1] >= ext[1])
+            & (cells[:, 1] <= ext[3])
+        )
+        cells = cells[inside]
+        looked = np.array(looked_from)
+        d = np.hypot(cells[:, None, 0] - looked[None, :, 0], cells[:, None, 1] - looked[None, :, 1])
+        # Near enough to a full turn for the laser to reach, yet not where one was made.
+        cells = cells[(d.min(axis=1) <= reach) & (d.min(axis=1) > 2 * self.inflation_m)]
+        if not len(cells):
+            return None
+        k = int(np.argmin(np.hypot(cells[:, 0] - robot_xy[0], cells[:, 1] - robot_xy[1])))
+        return (float(cells[k, 0]), float(cells[k, 1]))
 
     def extent(self, robot_xy: Point) -> tuple[float, float, float, float] | None:
         """The box ``(x0, y0, x1, y1)`` where the walls of this place were seen: the

@@ -22,7 +22,10 @@ of laser hits and door estimates), started afresh when it passes a door. Behavio
 
 Look points are the centre of the place's sensed extent (or, in a long place, the
 quarter points of its long axis); the frontier is where laser beams ended in free
-space that no full turn came near, visited nearest first. Drives are planned on the
+space that no full turn came near, visited nearest first. A findDoor that follows one
+in vain in the same place also visits, once, the edges of space that furniture hides
+from the laser (``LocalMap.hidden_frontier``), as a hallway whose far part lies
+behind shelves from both walls. Drives are planned on the
 local costmap and recover as ROS move_base does when
 progress stops: back off, rotate in place (the laser marks what it sees), mark the
 spot that blocked, replan and retry, at most ``recovery_attempts`` times; only then
@@ -99,6 +102,8 @@ _FRONTIER_BACK_M = 1.0
 _LOOKED_M = 0.5
 #: A survey visits at most this many frontier points.
 _MAX_FRONTIER_VISITS = 6
+#: ... and then at most this many points beside space hidden behind furniture.
+_MAX_HIDDEN_VISITS = 3
 #: Unless the door's wall was seen, goToDoor first heads this far (metres) from it.
 _APPROACH_M = 2.0
 #: Hits this close (metres) to a door's centre along its normal are its own wall.
@@ -157,7 +162,8 @@ class Controller:
         """findDoor(): look for a door not known in this place and not in ``ignore``.
 
         It first looks for a door this place has not shown yet (turning, then from
-        the look points), so that repeated calls find every door of a large room. If
+        the look points), so that repeated calls find every door of a large room;
+        the second call in vain in a place looks behind its furniture too (once). If
         there is none, it turns to the next known door counter-clockwise that is not
         in ``ignore`` and reports FAILED (``no_door``).
         """
@@ -180,6 +186,10 @@ class Controller:
             found = False
             if not place.surveyed:
                 found = self._look_around(m, sees_new) or self._survey(m, sees_new)
+            elif place.no_door_failures and not place.hidden_searched:
+                # A second search in vain here: look behind the furniture, once.
+                place.hidden_searched = True
+                found = self._search_hidden(m, sees_new)
             if found:
                 brake(m)
                 return self._finish(m, Outcome.SUCCEEDED, None, "new door in view")
@@ -208,6 +218,7 @@ class Controller:
             if not sees_other():
                 full_turn(m, sees_other)
             brake(m)
+            place.no_door_failures += 1
             if sees_other():
                 return self._finish(
                     m, Outcome.FAILED, "no_door", "no new door; a known door in view"
@@ -566,7 +577,7 @@ class Controller:
         for _ in range(_MAX_FRONTIER_VISITS):
             end = place.frontier((m.pose.x, m.pose.y), place.looked_from, reach)
             if end is None:
-                return False
+                break
             # A look point short of the frontier, on the way from the robot.
             p = m.pose
             d = max(math.hypot(end[0] - p.x, end[1] - p.y), 1e-9)
@@ -577,6 +588,23 @@ class Controller:
                 return True
             if _dist(m.pose, point) > 2 * _FRONTIER_BACK_M:
                 place.looked_from.append(end)  # out of reach: give that end up
+        return False
+
+    def _search_hidden(self, m: Motion, stop: Callable[[], bool]) -> bool:
+        """Visit the edges of space that furniture hides from the laser in this place
+        (:meth:`~wrra.envs.costmap.LocalMap.hidden_frontier`), nearest first, turning
+        once around at each; True when ``stop()`` fired."""
+        place = self.place
+        reach = self.robot.config.laser_range_m - _FRONTIER_BACK_M
+        for _ in range(_MAX_HIDDEN_VISITS):
+            point = place.hidden_frontier((m.pose.x, m.pose.y), place.looked_from, reach)
+            if point is None:
+                return False
+            point = place.nearest_free(point) or point
+            if self._visit(m, point, stop):
+                return True
+            if _dist(m.pose, point) > _LOOKED_M:
+                place.looked_from.append(point)  # out of reach: give it up
         return False
 
     def _visit(self, m: Motion, point: Point, stop: Callable[[], bool] | None) -> bool:
