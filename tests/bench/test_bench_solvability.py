@@ -14,6 +14,7 @@ from wrra.bench.solvability import (
     HouseResult,
     SolvabilityReport,
     format_report,
+    name_seed,
     run_layout_solvability,
     run_solvability,
 )
@@ -176,7 +177,7 @@ def test_command_takes_layout_files_and_refuses_a_missing_one(tmp_path, capsys):
     path = _narrow_door_file(tmp_path)
     assert main(["bench", "solvability", "--layout", "paper", str(path)]) == 0
     out = capsys.readouterr().out
-    assert "| oracle | 1 | 1 | 0 |" in out and f"- house 1 ({path}):" in out
+    assert "| oracle | 1 | 1 | 0 |" in out and f"- house 1: {path}: doors[" in out
     missing = tmp_path / "missing.json"
     assert main(["bench", "solvability", "--layout", "paper", str(missing)]) == 2
     assert f"nor a file: {missing}" in capsys.readouterr().err
@@ -193,3 +194,42 @@ def test_the_oracle_solves_every_hand_made_benchmark_house():
     assert report.counts("oracle") == {"solved": len(houses), "rejected": 0, "failed": 0}, [
         (r.name, r.reason) for r in report.results if r.status != "solved"
     ]
+
+
+def test_a_house_gets_the_same_episodes_whatever_else_is_tried(monkeypatch):
+    import wrra.bench.solvability as solvability
+
+    seeds = []
+    real = solvability._episode
+
+    def recording(env, agent, seed):
+        seeds.append(seed)
+        return real(env, agent, seed)
+
+    monkeypatch.setattr(solvability, "_episode", recording)
+    first = run_layout_solvability(["paper", "loop"])
+    alone, seeds[:] = list(seeds), []
+    again = run_layout_solvability(["loop", "corridor", "paper"])
+    # Two agents a house: paper's episodes come first in one run and last in the other.
+    assert alone[:2] == seeds[4:] == [solvability.name_seed("paper")] * 2
+    assert alone[2:] == seeds[:2] == [solvability.name_seed("loop")] * 2
+
+    def outcomes(report, name):
+        return [(r.agent, r.status, r.behaviors) for r in report.results if r.name == name]
+
+    assert outcomes(first, "paper") == outcomes(again, "paper")
+    assert outcomes(first, "loop") == outcomes(again, "loop")
+
+
+def test_several_episodes_a_house_take_consecutive_seeds_and_count_each(capsys):
+    report = run_layout_solvability(["paper"], episodes=3)
+    base = name_seed("paper")
+    assert [r.seed for r in report.results if r.agent == "oracle"] == [base, base + 1, base + 2]
+    assert report.counts("oracle") == {"solved": 3, "rejected": 0, "failed": 0}
+    assert "3 episodes per agent and house" in format_report(report)
+    with pytest.raises(ConfigError, match="episodes: expected a whole number >= 1, got 0"):
+        run_solvability("eval", 1, episodes=0)
+    assert (
+        main(["bench", "solvability", "--family", "eval", "--houses", "1", "--episodes", "2"]) == 0
+    )
+    assert "| oracle | 2 | 0 | 0 |" in capsys.readouterr().out

@@ -18,6 +18,7 @@ a user's own houses (files or presets), and both take a sensor-noise preset, so 
 from __future__ import annotations
 
 import os
+import zlib
 from collections import Counter
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
@@ -38,6 +39,7 @@ __all__ = [
     "HouseResult",
     "SolvabilityReport",
     "format_report",
+    "name_seed",
     "run_layout_solvability",
     "run_solvability",
 ]
@@ -51,14 +53,16 @@ class HouseResult:
     """How one agent did in one house.
 
     Attributes:
-        house: The house's seed in its family, or its position in a list of layouts
-            (also the seed of its episodes).
+        house: The house's seed in its family (also its episodes' seed), or its
+            position in a list of layouts (whose episodes' seed is
+            :func:`name_seed` of its name).
         name: The layout's name (for a generated house the generator rejected, empty;
             for a file that does not load, the path as given).
         agent: ``"oracle"`` or ``"paper"``; ``""`` for a rejected house.
         status: ``"solved"``, ``"rejected"`` or ``"failed"``.
         reason: Why the house was rejected or the episode failed; empty when solved.
         behaviors: Behaviors of the episode (0 for a rejected house).
+        seed: The episode's reset seed (``None`` for a rejected house).
     """
 
     house: int
@@ -67,6 +71,7 @@ class HouseResult:
     status: str
     reason: str = ""
     behaviors: int = 0
+    seed: int | None = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -79,15 +84,19 @@ class SolvabilityReport:
         results: Each house's rejection, or each agent's episode in it.
         world_preset: The sensor-noise preset the episodes ran under (``"ideal"``:
             HouseEnv's noise-free default).
+        episodes: Episodes per agent in each valid house; :meth:`counts` counts
+            solved and failed episodes, and rejected houses.
     """
 
     family: str
     houses: int
     results: tuple[HouseResult, ...]
     world_preset: str = "ideal"
+    episodes: int = 1
 
     def counts(self, agent: str) -> dict[str, int]:
-        """Solved, rejected and failed houses for ``agent``."""
+        """Solved and failed episodes of ``agent`` (one a house unless ``episodes``
+        says more), and rejected houses."""
         c = Counter(r.status for r in self.results if r.agent in (agent, ""))
         return {k: c.get(k, 0) for k in ("solved", "rejected", "failed")}
 
@@ -124,8 +133,11 @@ def _tried(
     draws: Iterator[tuple[int, str, Callable[[], HouseLayout]]],
     max_behaviors: int,
     world_preset: str | None,
+    seed_of: Callable[[int, HouseLayout], int],
+    episodes: int,
 ) -> list[HouseResult]:
-    """Each house rejected with its faults, or each agent's episode in it."""
+    """Each house rejected with its faults, or each agent's ``episodes`` in it, the
+    k-th reset and sampled with ``seed_of(house, layout) + k``."""
     results: list[HouseResult] = []
     for house, label, draw in draws:
         try:
@@ -134,13 +146,20 @@ def _tried(
             results.append(HouseResult(house, label, "", "rejected", "; ".join(exc.faults)))
             continue
         env = HouseEnv(layout=layout, max_behaviors=max_behaviors, world_config=world_preset)
-        agents = {"oracle": OracleAgent(), "paper": PolicyAgent(PaperPolicy(), seed=house)}
-        for name in AGENTS:
-            ok, reason, steps = _episode(env, agents[name], seed=house)
-            status = "solved" if ok else "failed"
-            results.append(HouseResult(house, layout.name, name, status, reason, steps))
+        for k in range(episodes):
+            seed = seed_of(house, layout) + k
+            agents = {"oracle": OracleAgent(), "paper": PolicyAgent(PaperPolicy(), seed=seed)}
+            for name in AGENTS:
+                ok, reason, steps = _episode(env, agents[name], seed=seed)
+                status = "solved" if ok else "failed"
+                results.append(HouseResult(house, layout.name, name, status, reason, steps, seed))
         env.close()
     return results
+
+
+def _check_episodes(episodes: int) -> None:
+    if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
+        raise ConfigError(f"episodes: expected a whole number >= 1, got {episodes!r}")
 
 
 def _checked_preset(world_preset: str | None) -> str | None:
@@ -158,6 +177,7 @@ def run_solvability(
     start: int = 0,
     max_behaviors: int = 60,
     world_preset: str | None = None,
+    episodes: int = 1,
 ) -> SolvabilityReport:
     """Run the oracle and the paper policy on houses ``start .. start + houses - 1``.
 
@@ -168,22 +188,25 @@ def run_solvability(
         max_behaviors: The episode's behavior limit.
         world_preset: A sensor-noise preset (:data:`wrra.envs.config.NOISE_PRESETS`);
             ``None`` is HouseEnv's noise-free default.
+        episodes: Episodes per agent in each valid house (house h's k-th is reset
+            with seed ``h + k``; under noise, one episode is a sample).
 
     Raises:
         LayoutError: ``family`` is not a generator family.
-        ConfigError: ``world_preset`` is not a preset.
+        ConfigError: ``world_preset`` is not a preset, or ``episodes`` < 1.
     """
 
     if family not in FAMILIES:
         raise LayoutError(f"family: unknown family {family!r} (families: {', '.join(FAMILIES)})")
     preset = _checked_preset(world_preset)
+    _check_episodes(episodes)
 
     def draw(seed: int) -> HouseLayout:
         return draw_layout(seed, family=family).validate()
 
     draws = ((h, "", lambda h=h: draw(h)) for h in range(start, start + houses))
-    results = _tried(draws, max_behaviors, preset)
-    return SolvabilityReport(family, houses, tuple(results), preset or "ideal")
+    results = _tried(draws, max_behaviors, preset, lambda house, _layout: house, episodes)
+    return SolvabilityReport(family, houses, tuple(results), preset or "ideal", episodes)
 
 
 def run_layout_solvability(
@@ -191,24 +214,29 @@ def run_layout_solvability(
     *,
     max_behaviors: int = 60,
     world_preset: str | None = None,
+    episodes: int = 1,
 ) -> SolvabilityReport:
     """Run the oracle and the paper policy in each of a user's houses.
 
     A file that does not load, or a layout that does not validate, counts as
-    rejected with its faults; the others are tried as generated houses are. House
-    ``i``'s episodes are reset with seed ``i``.
+    rejected with its faults; the others are tried as generated houses are. A
+    house's episodes are reset and sampled with :func:`name_seed` of its name, so
+    adding, removing or reordering files leaves the others' results as they were.
 
     Args:
         layouts: Layout JSON files, preset names or layouts.
         max_behaviors: The episode's behavior limit.
         world_preset: A sensor-noise preset; ``None`` is HouseEnv's noise-free default.
+        episodes: Episodes per agent in each valid house (seeds ``name_seed + k``).
 
     Raises:
-        ConfigError: ``world_preset`` is not a preset, or no layout was given.
+        ConfigError: ``world_preset`` is not a preset, ``episodes`` < 1, or no layout
+            was given.
     """
     if not layouts:
         raise ConfigError("layouts: give at least one layout file or preset name")
     preset = _checked_preset(world_preset)
+    _check_episodes(episodes)
     draws = (
         (
             i,
@@ -217,26 +245,45 @@ def run_layout_solvability(
         )
         for i, spec in enumerate(layouts)
     )
-    results = _tried(draws, max_behaviors, preset)
-    return SolvabilityReport("", len(layouts), tuple(results), preset or "ideal")
+    results = _tried(
+        draws, max_behaviors, preset, lambda _house, layout: name_seed(layout.name), episodes
+    )
+    return SolvabilityReport("", len(layouts), tuple(results), preset or "ideal", episodes)
+
+
+def name_seed(name: str) -> int:
+    """The episode seed of a house named ``name``: its CRC-32, so that a house's
+    episodes do not depend on which other houses are tried with it, or in what order.
+
+    >>> name_seed("paper") == name_seed("paper") != name_seed("ranch")
+    True
+    """
+    return zlib.crc32(name.encode("utf-8"))
+
+
+def _label(r: HouseResult) -> str:
+    """`` (name)`` for a rejected house, unless its faults start with it already (a
+    file's faults name its path)."""
+    return f" ({r.name})" if r.name and not r.reason.startswith(r.name) else ""
 
 
 def format_report(report: SolvabilityReport) -> str:
     """The counts per agent, then each rejected house and each failure."""
     rows = [[agent, *map(str, report.counts(agent).values())] for agent in AGENTS]
     what = f"{report.family!r} houses" if report.family else "given layouts"
+    per = "" if report.episodes == 1 else f", {report.episodes} episodes per agent and house"
     lines = [
-        f"Solvability of {report.houses} {what}, {report.world_preset!r} sensors",
+        f"Solvability of {report.houses} {what}, {report.world_preset!r} sensors{per}",
         "",
         markdown_table(["agent", "solved", "rejected", "failed"], rows),
     ]
     if report.rejected:
         lines += ["", "Rejected:"]
-        lines += [
-            f"- house {r.house}{f' ({r.name})' if r.name else ''}: {r.reason}"
-            for r in report.rejected
-        ]
+        lines += [f"- house {r.house}{_label(r)}: {r.reason}" for r in report.rejected]
     if report.failures:
         lines += ["", "Failed:"]
-        lines += [f"- {r.agent}, house {r.house} ({r.name}): {r.reason}" for r in report.failures]
+        seed = (lambda r: "") if report.episodes == 1 else (lambda r: f", seed {r.seed}")
+        lines += [
+            f"- {r.agent}, house {r.house} ({r.name}{seed(r)}): {r.reason}" for r in report.failures
+        ]
     return "\n".join(lines)

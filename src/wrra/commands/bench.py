@@ -242,6 +242,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     sol.add_argument("--start", type=non_negative_int, help="with --family: first house's seed (0)")
     sol.add_argument("--max-behaviors", type=positive_int, default=60)
     sol.add_argument(
+        "--episodes", type=positive_int, default=1, help="episodes per agent and house (1)"
+    )
+    sol.add_argument(
         "--world-preset",
         choices=tuple(NOISE_PRESETS),
         default=None,
@@ -336,7 +339,10 @@ def _solvability(args: argparse.Namespace) -> int:
                 + ", ".join(missing)
             )
         report = run_layout_solvability(
-            args.layout, max_behaviors=args.max_behaviors, world_preset=args.world_preset
+            args.layout,
+            max_behaviors=args.max_behaviors,
+            world_preset=args.world_preset,
+            episodes=args.episodes,
         )
     else:
         try:
@@ -346,6 +352,7 @@ def _solvability(args: argparse.Namespace) -> int:
                 start=args.start or 0,
                 max_behaviors=args.max_behaviors,
                 world_preset=args.world_preset,
+                episodes=args.episodes,
             )
         except LayoutError as exc:
             raise CommandError(str(exc)) from exc
