@@ -236,7 +236,7 @@ class Controller:
             self._look_around(m)
             xy = (m.pose.x, m.pose.y)
             ext = self.place.extent(xy)
-            reach = robot.config.laser_range_m - _FRONTIER_BACK_M
+            reach = self._frontier_reach
             if (
                 ext is not None
                 and max(ext[2] - ext[0], ext[3] - ext[1]) > robot.config.large_room_m
@@ -554,6 +554,12 @@ class Controller:
                 far = min(far, along)
         return far
 
+    @property
+    def _frontier_reach(self) -> float:
+        """How far (metres) from a full turn the laser counts as having looked: its
+        range, less the margin a frontier look point keeps."""
+        return self.robot.config.laser_range_m - _FRONTIER_BACK_M
+
     def _look_around(self, m: Motion, stop: Callable[[], bool] | None = None) -> bool:
         """Turn once around here; True when ``stop()`` fired."""
         self.place.looked_from.append((m.pose.x, m.pose.y))
@@ -573,7 +579,7 @@ class Controller:
                 continue  # turned around there already: a search cut short resumes
             if _dist(m.pose, point) > min_step and self._visit(m, point, stop):
                 return True
-        reach = c.laser_range_m - _FRONTIER_BACK_M
+        reach = self._frontier_reach
         for _ in range(_MAX_FRONTIER_VISITS):
             end = place.frontier((m.pose.x, m.pose.y), place.looked_from, reach)
             if end is None:
@@ -595,7 +601,7 @@ class Controller:
         (:meth:`~wrra.envs.costmap.LocalMap.hidden_frontier`), nearest first, turning
         once around at each; True when ``stop()`` fired."""
         place = self.place
-        reach = self.robot.config.laser_range_m - _FRONTIER_BACK_M
+        reach = self._frontier_reach
         for _ in range(_MAX_HIDDEN_VISITS):
             point = place.hidden_frontier((m.pose.x, m.pose.y), place.looked_from, reach)
             if point is None:
