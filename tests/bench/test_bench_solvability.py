@@ -233,3 +233,18 @@ def test_several_episodes_a_house_take_consecutive_seeds_and_count_each(capsys):
         main(["bench", "solvability", "--family", "eval", "--houses", "1", "--episodes", "2"]) == 0
     )
     assert "| oracle | 2 | 0 | 0 |" in capsys.readouterr().out
+
+
+def test_the_paper_policy_leaves_an_empty_room_and_recognises_a_weak_target():
+    # emptyroom: a room with no object, whose exploration ends facing away from its
+    # other door; weakclue: a dead-end target room whose one object (a chair) leaves
+    # the room uncertain until it has been explored.
+    houses = [
+        Path(__file__).parents[2] / "benchmarks" / "houses" / f"{n}.json"
+        for n in ("emptyroom", "weakclue")
+    ]
+    report = run_layout_solvability(houses, world_preset="realistic", episodes=2)
+    assert report.counts("paper") == {"solved": 4, "rejected": 0, "failed": 0}, [
+        (r.name, r.reason) for r in report.failures
+    ]
+    assert max(r.behaviors for r in report.results if r.agent == "paper") <= 15

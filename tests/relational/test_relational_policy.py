@@ -70,6 +70,24 @@ def test_paper_policy_on_the_case_study(situation: str, valid: list[str], expect
             ["exploration()", "findDoor()", "goToDoor(d1)"],
             {"findDoor()": 1.0},
         ),
+        # an explored room that holds no object: leave through its doors, do not
+        # explore it again
+        (
+            "inUnknownRoom() ∧ seeNoDoors() ∧ notAllDoorsVisited()",
+            ["exploration()", "findDoor()"],
+            {"findDoor()": 1.0},
+        ),
+        (
+            "inUnknownRoom() ∧ seeDoors() ∧ allDoorsVisited() ∧ seeVisitedDoor(d1)",
+            ["exploration()", "findDoor()", "goToDoor(d1)"],
+            {"goToDoor(d1)": 1.0},
+        ),
+        # every door used and the room still uncertain: look at it before leaving
+        (
+            "uncertainRoom() ∧ seeDoors() ∧ allDoorsVisited() ∧ seeVisitedDoor(d1)",
+            ["exploration()", "findDoor()", "goToDoor(d1)"],
+            {"exploration()": 1.0},
+        ),
         # two unvisited doors: either, as in the paper's example
         (
             f"{LIVING} ∧ seeDoors() ∧ notAllDoorsVisited() ∧ seeNonVisitedDoor(d1) ∧ "

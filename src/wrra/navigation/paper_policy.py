@@ -25,16 +25,21 @@ PAPER_RULES: tuple[Rule, ...] = (
     Rule.parse("seeNonVisitedDoor(Y) ∧ seeNextPlace(Z)", "goToNextPlace(Z)"),
     # paper, situation 2: an unvisited door in view.
     Rule.parse("seeNonVisitedDoor(Y)", "goToDoor(Y)"),
-    # paper, situation 4: nothing seen in a new place yet. After the rules above, so
-    # that a place whose exploration found no object is left through its doors
-    # (the door atoms appear once it has been explored).
-    Rule.parse("inUnknownRoom()", "exploration()"),
     # paper, situation 1 (and ours: doors known but no unvisited one in view).
     Rule.parse("notAllDoorsVisited()", "findDoor()"),
+    # ours: every door of this place was used but what it holds does not yet say
+    # which room it is; look at it before leaving (a target room with one weak clue
+    # would otherwise be passed by).
+    Rule.parse("allDoorsVisited() ∧ uncertainRoom()", "exploration()"),
     # ours: every door of this place was used; backtrack through one.
     Rule.parse("allDoorsVisited() ∧ seeNextPlace(Z)", "goToNextPlace(Z)"),
     Rule.parse("allDoorsVisited() ∧ seeVisitedDoor(Y)", "goToDoor(Y)"),
     Rule.parse("allDoorsVisited()", "findDoor()"),
+    # paper, situation 4: nothing seen in a new place yet. Before its exploration the
+    # situation holds no door atom, so only this rule matches; once an exploration
+    # found no object the door atoms appear and the rules above, which come first,
+    # lead the robot out (a room without objects must not be explored forever).
+    Rule.parse("inUnknownRoom()", "exploration()"),
     # ours: a room whose doors are not described (e.g. right after entering).
     Rule.parse("seeNextPlace(Z)", "goToNextPlace(Z)"),
     Rule.parse("seeVisitedDoor(Y)", "goToDoor(Y)"),
