@@ -248,3 +248,28 @@ def test_the_paper_policy_leaves_an_empty_room_and_recognises_a_weak_target():
         (r.name, r.reason) for r in report.failures
     ]
     assert max(r.behaviors for r in report.results if r.agent == "paper") <= 15
+
+
+def test_the_oracle_solves_houses_made_by_recursive_subdivision():
+    # benchmarks/subdivided_houses.py draws houses in a shape the generator does not
+    # (a rectangle split recursively, doors anywhere along shared walls).
+    import importlib.util
+
+    from wrra.errors import LayoutError
+    from wrra.kb import OmicsKB
+
+    script = Path(__file__).parents[2] / "benchmarks" / "subdivided_houses.py"
+    spec = importlib.util.spec_from_file_location("subdivided_houses", script)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    kb = OmicsKB.load()
+    houses = []
+    for seed in range(12):
+        try:
+            houses.append(module.subdivided_house(seed, kb))
+        except LayoutError as exc:  # a draw validation refuses says where
+            assert exc.faults and all(":" in f for f in exc.faults)
+    assert len(houses) >= 6
+    assert module.subdivided_house(3, kb) == houses[[h.name for h in houses].index("subdivided3")]
+    report = run_layout_solvability(houses, max_behaviors=120)
+    assert report.counts("oracle")["failed"] == 0, [(r.name, r.reason) for r in report.failures]
