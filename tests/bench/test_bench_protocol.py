@@ -356,3 +356,22 @@ def test_the_protocols_stall_guard_reaches_pi_ab_alone(monkeypatch):
         protocol = TransferProtocol(**{**TINY, "stall_guard": guard})
         protocol_module._target_rows(RunTask("two-level-zero-shot", 0, 0, protocol, "p"))
     assert seen == [False, True]
+
+
+def test_a_target_house_gets_the_same_episodes_whatever_runs_beside_it(tmp_path):
+    # Reset seeds follow a house's place in its own family (a file's name), not its
+    # place among all the targets, so a per-family figure does not depend on which
+    # other families or files ran with it.
+    alone = TransferProtocol(**{**TINY, "target_families": ("grid",), "methods": ("paper-policy",)})
+    beside = replace(alone, target_families=("eval", "grid"))
+    assert beside.targets()[1] == alone.targets()[0] == ("grid", 0)
+
+    def episodes(protocol, house):
+        rows = run_task(RunTask("paper-policy", 0, house, protocol, str(tmp_path)))
+        return [(r.house, r.success, r.behaviors, r.ticks) for r in rows]
+
+    assert episodes(alone, 0) == episodes(beside, 1)
+    files = ("paper", "loop")
+    one = replace(alone, target_families=("eval",), target_layouts=files)
+    other = replace(one, target_layouts=tuple(reversed(files)))
+    assert episodes(one, 0) == episodes(other, 1)

@@ -40,9 +40,11 @@ from typing import Any
 from wrra.baselines.agents import OracleAgent, PolicyAgent, oracle_path_length, run_episodes
 from wrra.baselines.sb3_agents import fine_tune_sb3, load_sb3, run_sb3_episodes, train_sb3
 from wrra.bench.schema import EpisodeRow, rows_from_records
+from wrra.bench.solvability import name_seed
 from wrra.envs.config import NOISE_PRESETS
 from wrra.envs.generator import FAMILIES, generate_layout
 from wrra.envs.house_env import HouseEnv
+from wrra.envs.layout_types import HouseLayout
 from wrra.envs.presets import load_layout
 from wrra.errors import ConfigError
 from wrra.navigation.flat_features import FlatFeatures
@@ -376,9 +378,22 @@ def source_outputs(task: RunTask) -> tuple[Path, ...]:
     return (folder / f"{SB3_TRANSFER_METHODS[task.method]}.zip",)
 
 
-def _reset_seeds(task: RunTask, n: int) -> list[int]:
-    # Distinct per seed and house, so no two runs share their noise streams.
-    base = 1_000_003 * (task.seed + 1) + 7919 * (task.house + 2)
+def _reset_seeds(task: RunTask, n: int, layout: HouseLayout | None = None) -> list[int]:
+    """The reset seeds of a run's ``n`` episodes, distinct per seed and house.
+
+    A target house is keyed by its place in its own family (or, for a user's layout,
+    :func:`~wrra.bench.solvability.name_seed` of its name), not by its place among
+    all the targets: a house gets the same episodes whatever other families or files
+    run beside it. Source runs (``house=-1``) keep the key -1.
+    """
+    key = task.house
+    if task.house >= 0:
+        target = task.protocol.targets()[task.house]
+        if isinstance(target, tuple):
+            key = target[1]
+        else:
+            key = name_seed(layout.name if layout is not None else load_layout(target).name)
+    base = 1_000_003 * (task.seed + 1) + 7919 * (key + 2)
     return [base + i for i in range(n)]
 
 
@@ -439,7 +454,7 @@ def _target_rows(task: RunTask) -> list[EpisodeRow]:
     p = task.protocol
     env, layout = _target_env(task)
     oracle_length = oracle_path_length(layout, p.max_behaviors)
-    seeds = _reset_seeds(task, p.target_episodes)
+    seeds = _reset_seeds(task, p.target_episodes, layout)
     t0 = time.perf_counter()
     method = task.method
     records: Sequence[Any]
