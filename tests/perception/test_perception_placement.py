@@ -407,3 +407,20 @@ def test_a_face_met_beyond_the_places_extent_does_not_make_the_object_its_own():
     ext.add_points(np.array([[3.0, 4.0]]), (3.0, 1.0))
     assert ext.box == pytest.approx((0.0, 0.0, 4.0, 3.0))
     assert not ext.faces((3.0, 1.0), (3.0, 4.4))
+
+
+def test_a_sighting_from_beside_a_wall_does_not_alone_put_an_object_beyond_it():
+    # The sofa is first seen from (1, 3.8), by the north wall (the robot came in
+    # there). Later, from the room's middle, the marker of a door in that wall is read,
+    # its wall line estimated 0.3 m short of the wall (y = 3.7): the first sighting's
+    # line of sight now crosses that wall line, the later ones do not. The sofa stays.
+    by_wall = Pose(1.0, 3.8, 0.0)
+    sofa = seen_at("sofa1", "Sofa", 1.0, 1.0, by_wall)
+    inference = start([SensorFrame(by_wall, (sofa,), ())])
+    assert inference.objects() == (("sofa1", "Sofa"),)
+    d2 = DoorDetection(
+        "d2", bearing=math.pi / 2, range=1.7, facing=-math.pi / 2, width=0.9, origin=ROBOT
+    )
+    frames = [SensorFrame(ROBOT, (seen_at("sofa1", "Sofa", 1.0, 1.0),), (d2,))]
+    inference.update(Atom("exploration"), result(seen=[sofa], doors=["d2"]), frames)
+    assert inference.objects() == (("sofa1", "Sofa"),)

@@ -126,6 +126,13 @@ FACE_SIDE_M = 0.3
 #: (metres) of its wall line identify no place (the estimate may be on the wrong
 #: side of it).
 CROSSING_ZONE_M = 0.5
+#: Sightings of an object from a place are kept from origins at least this far apart
+#: (metres), at most :data:`SIGHTINGS_KEPT` of them: one sighting from the doorway, where
+#: a noisy estimate of another door's wall line can put the robot on its far side, must
+#: not decide on its own that an object lies beyond a wall.
+SIGHTING_SPACING_M = 0.5
+#: The most sightings kept per object and place (the first ones far enough apart).
+SIGHTINGS_KEPT = 6
 
 IN_TARGET_ROOM = Atom("inTargetRoom")
 IN_UNKNOWN_ROOM = Atom("inUnknownRoom")
@@ -142,6 +149,16 @@ EXPLORATION = Atom("exploration")
 def _atom(predicate: str, arg: str) -> Atom:
     # Atom validates its names with a regex; the same few atoms recur every step.
     return Atom(predicate, (arg,))
+
+
+def _keep_sighting(kept: list[tuple[tuple, tuple, ObjectDetection]], sighting: tuple) -> None:
+    """Add ``sighting`` (origin, point, detection) to ``kept`` unless there are
+    :data:`SIGHTINGS_KEPT` already or one was taken within :data:`SIGHTING_SPACING_M`."""
+    if len(kept) >= SIGHTINGS_KEPT:
+        return
+    origin = sighting[0]
+    if all(math.dist(origin, o) >= SIGHTING_SPACING_M for o, _, _ in kept):
+        kept.append(sighting)
 
 
 class SituationInference:
@@ -211,9 +228,10 @@ class SituationInference:
         self._surveyed: set[str] = set()  # places whose doors have been looked for
         self._extents: dict[str, PlaceExtent] = {}
         self._unplaced: set[str] = set()
-        # Where each object was seen from, per place: (origin, point) of the first
-        # sighting there, to re-place it when a door of that place becomes known.
-        self._sightings: dict[tuple[str, str], tuple[tuple, tuple, ObjectDetection]] = {}
+        # Where each object was seen from, per place: (origin, point) of sightings
+        # there from origins apart, to re-place it when a door of that place becomes
+        # known.
+        self._sightings: dict[tuple[str, str], list[tuple[tuple, tuple, ObjectDetection]]] = {}
         self._frames_seen: dict[str, int] = {}  # object id -> frames it was seen in
         self._waiting: dict[str, list[tuple[ObjectDetection, Pose, str]]] = {}
         self._behaviors = 0
@@ -384,8 +402,8 @@ class SituationInference:
         that is known now (it was not when they were seen) to the place beyond."""
         m = self._require_map()
         by_object: dict[str, list[tuple[str, tuple, tuple, ObjectDetection]]] = {}
-        for (oid, place), (origin, point, det) in self._sightings.items():
-            by_object.setdefault(oid, []).append((place, origin, point, det))
+        for (oid, place), kept in self._sightings.items():
+            by_object.setdefault(oid, []).extend((place, o, q, det) for o, q, det in kept)
         for oid, seen in by_object.items():
             held = m.place_of(oid)
             if held is None and oid not in self._unplaced:
@@ -509,9 +527,10 @@ class SituationInference:
             else:
                 held.absorb(ext)
         self._extents = extents
-        sightings: dict[tuple[str, str], tuple[tuple, tuple, ObjectDetection]] = {}
-        for (oid, place), seen in self._sightings.items():
-            sightings.setdefault((oid, r(place)), seen)
+        sightings: dict[tuple[str, str], list[tuple[tuple, tuple, ObjectDetection]]] = {}
+        for (oid, place), kept in self._sightings.items():
+            for sighting in kept:
+                _keep_sighting(sightings.setdefault((oid, r(place)), []), sighting)
         self._sightings = sightings
         faces: dict[tuple[str, str], float] = {}
         for (place, door), face in self._faces.items():
@@ -571,7 +590,9 @@ class SituationInference:
         m = self._require_map()
         point = detection_point(pose, detection.bearing, detection.range)
         origin = (pose.x, pose.y)
-        self._sightings.setdefault((detection.object_id, place), (origin, point, detection))
+        _keep_sighting(
+            self._sightings.setdefault((detection.object_id, place), []), (origin, point, detection)
+        )
         marks = self._door_marks(place)
         where = classify(origin, point, marks)
         if where is not None and where != "here":
