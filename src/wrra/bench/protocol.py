@@ -381,18 +381,16 @@ def source_outputs(task: RunTask) -> tuple[Path, ...]:
 def _reset_seeds(task: RunTask, n: int, layout: HouseLayout | None = None) -> list[int]:
     """The reset seeds of a run's ``n`` episodes, distinct per seed and house.
 
-    A target house is keyed by its place in its own family (or, for a user's layout,
-    :func:`~wrra.bench.solvability.name_seed` of its name), not by its place among
-    all the targets: a house gets the same episodes whatever other families or files
-    run beside it. Source runs (``house=-1``) keep the key -1.
+    A target run gives its house's ``layout``; the house is keyed by its place in its
+    own family (or, for a user's layout, :func:`~wrra.bench.solvability.name_seed` of
+    its name), not by its place among all the targets: a house gets the same episodes
+    whatever other families or files run beside it. Source runs (no layout,
+    ``house=-1``) keep the key -1.
     """
     key = task.house
-    if task.house >= 0:
+    if layout is not None:
         target = task.protocol.targets()[task.house]
-        if isinstance(target, tuple):
-            key = target[1]
-        else:
-            key = name_seed(layout.name if layout is not None else load_layout(target).name)
+        key = target[1] if isinstance(target, tuple) else name_seed(layout.name)
     base = 1_000_003 * (task.seed + 1) + 7919 * (key + 2)
     return [base + i for i in range(n)]
 
