@@ -1,7 +1,7 @@
 """Write random houses made by recursive subdivision, a shape our generator does not draw.
 
     python benchmarks/subdivided_houses.py --houses 200 --out houses/subdivided
-    wrra bench solvability --layout houses/subdivided/*.json --max-behaviors 120
+    wrra bench solvability --layout houses/subdivided/*.json --episodes 2
 
 The generator families (:mod:`wrra.envs.generator`) place rooms along hallways and in
 grids. These houses come from elsewhere, so that "every house that validates is

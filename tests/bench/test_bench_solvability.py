@@ -271,5 +271,5 @@ def test_the_oracle_solves_houses_made_by_recursive_subdivision():
             assert exc.faults and all(":" in f for f in exc.faults)
     assert len(houses) >= 6
     assert module.subdivided_house(3, kb) == houses[[h.name for h in houses].index("subdivided3")]
-    report = run_layout_solvability(houses, max_behaviors=120)
+    report = run_layout_solvability(houses)
     assert report.counts("oracle")["failed"] == 0, [(r.name, r.reason) for r in report.failures]
