@@ -378,21 +378,19 @@ def source_outputs(task: RunTask) -> tuple[Path, ...]:
     return (folder / f"{SB3_TRANSFER_METHODS[task.method]}.zip",)
 
 
-def _reset_seeds(task: RunTask, n: int, layout: HouseLayout | None = None) -> list[int]:
-    """The reset seeds of a run's ``n`` episodes, distinct per seed and house.
-
-    A target run gives its house's ``layout``; the house is keyed by its place in its
-    own family (or, for a user's layout, :func:`~wrra.bench.solvability.name_seed` of
-    its name), not by its place among all the targets: a house gets the same episodes
-    whatever other families or files run beside it. Source runs (no layout,
-    ``house=-1``) keep the key -1.
-    """
-    key = task.house
-    if layout is not None:
-        target = task.protocol.targets()[task.house]
-        key = target[1] if isinstance(target, tuple) else name_seed(layout.name)
+def _reset_seeds(task: RunTask, n: int, key: int) -> list[int]:
+    """The reset seeds of a run's ``n`` episodes in the house keyed ``key``, distinct
+    per seed and house (source runs use the key -1)."""
     base = 1_000_003 * (task.seed + 1) + 7919 * (key + 2)
     return [base + i for i in range(n)]
+
+
+def _house_key(task: RunTask, layout: HouseLayout) -> int:
+    """A target house's key: its place in its own family, or for a user's layout
+    :func:`~wrra.bench.solvability.name_seed` of its name. Not its place among all the
+    targets, so a house gets the same episodes whatever else runs beside it."""
+    target = task.protocol.targets()[task.house]
+    return target[1] if isinstance(target, tuple) else name_seed(layout.name)
 
 
 def _target_env(task: RunTask) -> tuple[HouseEnv, Any]:
@@ -426,7 +424,7 @@ def _source_rows(task: RunTask) -> list[EpisodeRow]:
             _source_env(p),
             p.source_episodes,
             progress=False,
-            reset_seeds=_reset_seeds(task, p.source_episodes),
+            reset_seeds=_reset_seeds(task, p.source_episodes, key=-1),
         )
         agent.save(*outputs)
     else:
@@ -452,7 +450,7 @@ def _target_rows(task: RunTask) -> list[EpisodeRow]:
     p = task.protocol
     env, layout = _target_env(task)
     oracle_length = oracle_path_length(layout, p.max_behaviors)
-    seeds = _reset_seeds(task, p.target_episodes, layout)
+    seeds = _reset_seeds(task, p.target_episodes, _house_key(task, layout))
     t0 = time.perf_counter()
     method = task.method
     records: Sequence[Any]
