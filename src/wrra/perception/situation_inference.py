@@ -43,11 +43,16 @@ Vocabulary, for the current place ``P``:
   run.
 * Door atoms: ``seeDoors()`` if the door camera sees a door now, else
   ``seeNoDoors()``; ``seeNonVisitedDoor(d)`` / ``seeVisitedDoor(d)`` for each door
-  ``d`` seen now; ``allDoorsVisited()`` if ``P``'s doors have been surveyed (an
-  ``exploration()`` ran in ``P``, or a ``findDoor()`` there searched in vain), ``P``
-  has a known door (one ever seen while in ``P``, also during a behavior) and every
-  known door of ``P`` is visited, else ``notAllDoorsVisited()`` — so a robot that
-  entered through a door and has not looked around yet does not take that one
+  ``d`` seen now. A door is seen now when the last frame detected it, or one of
+  the last :data:`DOOR_TRACK_FRAMES` door-camera frames of the behavior did (after
+  any door crossing) and, from the current pose estimate, it lies no further off
+  the camera's axis and no further away than it did then (so it is still in view):
+  one frame that misses a marker in front of the robot does not take the door away.
+  ``allDoorsVisited()`` if ``P``'s doors have been surveyed (an ``exploration()``
+  ran in ``P``, or a ``findDoor()`` there searched in vain), ``P`` has a known door
+  (one ever seen while in ``P``, also during a behavior) and every known door of
+  ``P`` is visited, else ``notAllDoorsVisited()`` — so a robot that entered through
+  a door and has not looked around yet does not take that one
   door for all of them; and, if the robot is at a door ``d`` it sees now,
   ``seeNextPlace(q)`` with ``q`` the place beyond ``d``: the known one if ``d`` was
   passed (or looked through) from ``P`` before, else a new place id reserved now
@@ -76,6 +81,7 @@ inRoom(livingroom) ∧ nonTargetRoom(livingroom) ∧ seeNoDoors() ∧ notAllDoor
 from __future__ import annotations
 
 import math
+from collections import deque
 from collections.abc import Iterable, Sequence
 from functools import lru_cache
 
@@ -86,6 +92,7 @@ from wrra.errors import UnknownConceptError
 from wrra.kb.names import constant_name
 from wrra.perception.detections import (
     BehaviorResult,
+    DoorDetection,
     ObjectDetection,
     Percept,
     Pose,
@@ -101,6 +108,7 @@ __all__ = [
     "BEHIND_THRESHOLD",
     "BELIEF_THRESHOLD",
     "CROSSING_ZONE_M",
+    "DOOR_TRACK_FRAMES",
     "FACE_SIDE_M",
     "REIDENTIFY_INSIDE_M",
     "SituationInference",
@@ -133,6 +141,12 @@ CROSSING_ZONE_M = 0.5
 SIGHTING_SPACING_M = 0.5
 #: The most sightings kept per object and place (the first ones far enough apart).
 SIGHTINGS_KEPT = 6
+#: A door detected in one of this many last door-camera frames (about a second at the
+#: camera's rate) still counts as seen now, while it stays in view: a camera that
+#: detects a marker in a frame with probability 0.9 (0.7) misses it in 3 frames
+#: running once in a thousand (once in 37) times, in one frame once in 10 (3).
+DOOR_TRACK_FRAMES = 3
+_ROUND_OFF = 1e-9
 
 IN_TARGET_ROOM = Atom("inTargetRoom")
 IN_UNKNOWN_ROOM = Atom("inUnknownRoom")
@@ -240,6 +254,10 @@ class SituationInference:
         self._faces: dict[tuple[str, str], float] = {}
         # Places holding an object seen again, from inside, in the current place.
         self._seen_elsewhere: set[str] = set()
+        # The behavior's last door-camera frames since any crossing: (estimate, detections).
+        self._door_track: deque[tuple[Pose, tuple[DoorDetection, ...]]] = deque(
+            maxlen=DOOR_TRACK_FRAMES
+        )
 
     # -- episode ------------------------------------------------------------------
 
@@ -341,6 +359,7 @@ class SituationInference:
         # Which side of the crossed door the robot started the behavior on.
         side = self._door_side(crossed, self._start_pose) if crossed is not None else None
         sightings: list[tuple[ObjectDetection, Pose, str]] = []
+        self._door_track.clear()  # what is in view now is judged from this behavior's frames
         for frame in frames:
             # The estimate may have folded the frame already, while the behavior ran
             # (a FrameLog): then this is the pose it had at that frame.
@@ -360,6 +379,8 @@ class SituationInference:
             # estimate is in may lag (or lead) the truth: the faces seen from there
             # do not identify a place.
             settled = crossed is None or self._off_line(crossed, pose) >= CROSSING_ZONE_M
+            if frame.doors is not None:
+                self._door_track.append((pose, frame.doors))
             for door in frame.doors or ():
                 m.see_door(place, door.door_id)
                 if settled and door.facing is not None:
@@ -573,6 +594,7 @@ class SituationInference:
         m.mark_door_visited(door)
         m.enter(beyond)
         self._place = beyond
+        self._door_track.clear()  # what was in view lies in the place left
 
     def _extent(self, place: str) -> PlaceExtent:
         ext = self._extents.get(place)
@@ -660,7 +682,7 @@ class SituationInference:
     def _perceive(self, percept: Percept) -> Situation:
         m = self._require_map()
         place = self._place
-        doors_seen = percept.door_ids
+        doors_seen = tuple(sorted(set(percept.door_ids) | self._tracked_doors()))
         for door in doors_seen:
             m.see_door(place, door)
         self._doors_seen = doors_seen
@@ -715,6 +737,27 @@ class SituationInference:
                 valid.append(_atom("goToNextPlace", self._next[1]))
             self._valid = tuple(sorted(valid, key=str))
         return self._situation
+
+    def _tracked_doors(self) -> set[str]:
+        """Doors of the last door-camera frames that are still in view from the
+        current estimate (see :data:`DOOR_TRACK_FRAMES`)."""
+        est = self.estimator
+        now = est.pose
+        doors: set[str] = set()
+        for pose, detections in self._door_track:
+            for door in detections:
+                if door.door_id in doors:
+                    continue
+                cx, cy = est.door_position(door, pose)
+                off_axis = abs(wrap_angle(math.atan2(cy - now.y, cx - now.x) - now.theta))
+                # No further off the axis and no further away than when detected (up
+                # to round-off): then it lies in the camera's field of view and range.
+                if (
+                    off_axis <= abs(door.bearing) + _ROUND_OFF
+                    and math.hypot(cx - now.x, cy - now.y) <= door.range + _ROUND_OFF
+                ):
+                    doors.add(door.door_id)
+        return doors
 
     def _door_atoms(
         self,
