@@ -10,6 +10,7 @@ import pytest
 
 from wrra.envs.config import WorldConfig
 from wrra.envs.layout import Door, HouseLayout, HouseObject, Rect, Room, Start
+from wrra.envs.raycast import far_cast
 from wrra.envs.sensors import SensorSuite
 from wrra.envs.world import World
 from wrra.errors import ConfigError
@@ -319,8 +320,7 @@ def test_sight_lines_through_walls_are_not_cast():
         doors=True,
         false_ids=[0],
     )
-    owners = {
-        geo.objects[k].id for k in view.point_owner[suite._far_candidates(vi, view, 6.0, 2.0)]
-    }
+    cast = far_cast(vi.openings, vi.far_always, vi.rect, 6.0, 2.0, view.targets, vi.far)
+    owners = {geo.objects[k].id for k in view.point_owner[vi.far[cast]]}
     assert owners == {"m"}
     assert {o.object_id for o in world.sense().objects} == {"m"}

@@ -111,6 +111,8 @@ class Boxes:
             np.concatenate([self.offset[idx, idx], self.offset[b + idx, idx]]) if b else np.zeros(0)
         )
         self.half_flat = np.concatenate([self.half[:, 0], self.half[:, 1]])
+        #: What the compiled casts of :mod:`wrra.envs.raycast` take.
+        self.cast = (self.to_local_t, self.offset, self.half_flat)
         self.column = {int(o): j for j, o in enumerate(self.owner) if o >= 0}
 
     def __len__(self) -> int:

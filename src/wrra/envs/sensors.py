@@ -1,8 +1,8 @@
 """The robot's sensors: two semantic object cameras, a door camera, a laser scanner
-and an odometer, computed against the static geometry with numpy.
+and an odometer, computed against the static geometry.
 
-All rays of one frame (laser beams, lines of sight to object footprint points and to
-door markers) go through one vectorized slab test (:func:`wrra.envs.geometry.hit_times`).
+Every ray of a frame (laser beams, lines of sight to object footprint points and to
+door markers) goes through the compiled slab tests of :mod:`wrra.envs.raycast`.
 Object cameras report every object in line of sight, whichever room it is in: walls
 and furniture occlude, door gaps do not. Nothing here reads which room an object or
 the robot is in; the room views of :class:`~wrra.envs.geometry.RoomView` only narrow
@@ -39,8 +39,9 @@ import numpy as np
 
 from wrra.angles import TWO_PI, wrap_angle
 from wrra.envs.config import WorldConfig
-from wrra.envs.geometry import Boxes, RoomView, StaticGeometry, hit_times
+from wrra.envs.geometry import Boxes, RoomView, StaticGeometry
 from wrra.envs.layout_types import HouseObject, Rect
+from wrra.envs.raycast import camera_groups, laser_hits, sight_clear
 from wrra.perception.detections import DoorDetection, ObjectDetection, Pose, SensorFrame
 
 __all__ = ["Frame", "SensorSuite", "camera_names"]
@@ -134,8 +135,7 @@ class SensorSuite:
         self.door_cos = math.cos(c.door_camera_fov_rad / 2.0)
         self.noisy_detection = c.detection_probability < 1.0
         self._here: tuple[float, float, str] | None = None
-        self._rel = self._fov_min = self._in_range = np.zeros((0, 0))
-        self._visible: np.ndarray | None = None
+        self._clear: np.ndarray | None = None
         self._indices: dict[str, _ViewIndex] = {}
         self.noisy_values = c.range_noise_m > 0 or c.bearing_noise_rad > 0
         self.noisy_odometry = (
@@ -259,88 +259,68 @@ class SensorSuite:
     ) -> Frame:
         c = self.config
         vi = self._index(view)
-        origin = np.array((x, y))
         if self.full or (x, y, view.room) != self._here:
-            # What depends on the position only is kept while the robot turns in place:
-            # offsets to the targets, field-of-view thresholds and the sight lines
-            # (``_visible``: in range and in sight, cast when a camera first needs it).
+            # Sight lines depend on the position only: they are kept while the robot
+            # turns in place (``_clear``, cast when a camera first needs them).
             self._here = (x, y, view.room)
-            rel = view.targets - origin
-            dist = np.hypot(rel[:, 0], rel[:, 1])[:, None]
-            self._rel, self._fov_min, self._in_range = (
-                rel,
-                dist * self.axis_cos,
-                dist <= self.axis_range,
-            )
-            self._visible = None
+            self._clear = None
         cams = (objects or doors) and len(view.targets) > 0
-        sight = cams and self._visible is None
-        # Pass 1 against the room's own walls and furniture: laser beams, sight lines to
-        # this room's objects and to its door markers. Pass 2 against every reachable
-        # box: the beams that left the room and sight lines to other rooms' objects.
+        # Laser beams and sight lines go through the compiled slab tests of
+        # :mod:`wrra.envs.raycast`: first against the room's own walls and furniture,
+        # then, for the beams that left the room and the sight lines to other rooms'
+        # objects, against every box the room can reach.
         ct, st = math.cos(th), math.sin(th)
-        rays1: list[np.ndarray] = []
-        beams = None
-        n_laser = 0
+        local, reach = view.local, view.reach
+        laser_out = None
         if laser:
             beams = self.beam_local @ np.array(((ct, st), (-st, ct)))
-            rays1.append(beams)
-            n_laser = len(beams)
-        if sight and len(vi.pass1):
-            rays1.append(self._rel[vi.pass1])
-        tt = (
-            hit_times(view.local, origin, rays1[0] if len(rays1) == 1 else np.concatenate(rays1))
-            if rays1
-            else np.ones((0, 0))
-        )
-
-        laser_out = None
-        n_escaped = 0
-        rays2: list[np.ndarray] = []
-        if beams is not None:
-            laser_out = _min_rows(tt[:n_laser], initial=1.0)
-            # A beam counts as stopped in pass 1 only if it stopped inside the room:
-            # a wall box of this room may run on past it, behind another room's box.
-            hits = beams * laser_out[:, None]
-            hits += origin
-            hits -= vi.padded_center
-            inside = _all_rows(np.abs(hits, out=hits) <= vi.padded_half)
-            escaped = np.flatnonzero((laser_out >= 1.0) | ~inside)
-            n_escaped = len(escaped)
-            if n_escaped:
-                rays2.append(beams[escaped])
-        far = None
-        if sight and len(vi.far):
-            far = self._far_candidates(vi, view, x, y)
-            if len(far):
-                rays2.append(self._rel[far])
-        tt2 = (
-            hit_times(view.reach, origin, rays2[0] if len(rays2) == 1 else np.concatenate(rays2))
-            if rays2
-            else np.ones((0, 0))
-        )
-        if laser_out is not None:
-            if n_escaped:
-                laser_out[escaped] = _min_rows(tt2[:n_escaped], initial=1.0)
-            laser_out = laser_out * c.laser_range_m
-            if c.laser_noise_m > 0:
-                noise = rng.normal(0.0, c.laser_noise_m, n_laser)
-                laser_out = np.clip(laser_out + noise, 0.0, c.laser_range_m)
-        if sight:
-            self._visible = (
-                self._in_range
-                & self._sight_lines(vi, view, tt[n_laser:], far, tt2[n_escaped:])[:, None]
+            laser_out = laser_hits(
+                local.cast,
+                reach.cast,
+                x,
+                y,
+                beams,
+                vi.padded_center,
+                vi.padded_half,
             )
-        vis = None
-        if cams:
-            # Columns: the object cameras, then the door camera.
-            axes = np.array(((ct, -st), (st, ct))) @ self.axes
-            vis = (self._rel @ axes >= self._fov_min) & self._visible
+            laser_out *= c.laser_range_m
+            if c.laser_noise_m > 0:
+                noise = rng.normal(0.0, c.laser_noise_m, len(beams))
+                laser_out = np.clip(laser_out + noise, 0.0, c.laser_range_m)
         groups = None
-        if vis is not None and len(vi.group_starts):
+        if cams:
+            if self._clear is None:
+                self._clear = sight_clear(
+                    local.cast,
+                    local.n_walls,
+                    reach.cast,
+                    x,
+                    y,
+                    view.targets,
+                    vi.local,
+                    vi.local_col,
+                    vi.n_points,
+                    vi.far,
+                    vi.far_col,
+                    vi.far_always,
+                    vi.openings,
+                    vi.rect,
+                )
             # Per object (its footprint points are consecutive) and per door (its
-            # markers): which cameras see any of its points.
-            groups = np.logical_or.reduceat(vis, vi.group_starts, axis=0)
+            # markers): which cameras see any of its points. Columns: the object
+            # cameras, then the door camera.
+            groups = camera_groups(
+                view.targets,
+                x,
+                y,
+                ct,
+                st,
+                self.axes,
+                self.axis_cos,
+                self.axis_range,
+                self._clear,
+                vi.group_starts,
+            )
         n_obj = len(vi.obj_starts)
         obj_out: tuple[ObjectDetection, ...] | None = None
         if objects:
@@ -365,58 +345,6 @@ class SensorSuite:
                 visible = vi.door_owner[groups[n_obj:, -1].nonzero()[0]].tolist()
             door_out = self._door_detections(view, visible, x, y, th, rng, stamp)
         return Frame(obj_out, door_out, laser_out)
-
-    def _sight_lines(
-        self,
-        vi: _ViewIndex,
-        view: RoomView,
-        tt: np.ndarray,
-        far: np.ndarray | None,
-        tt2: np.ndarray,
-    ) -> np.ndarray:
-        """Which targets are in sight from here, from the hit times of their rays.
-
-        A footprint point lies inside its own box: it is in sight when that box is the
-        first one its sight line enters. Only walls hide a door marker.
-        """
-        clear = np.zeros(len(view.targets), dtype=bool)
-        n_loc = len(vi.local)
-        if n_loc:
-            clear[vi.local] = tt[:n_loc].argmin(axis=1) == vi.local_col
-        if vi.n_door_points:
-            walls = tt[n_loc:, : view.local.n_walls]
-            clear[vi.n_points :] = walls.min(axis=1, initial=1.0) >= 1.0
-        if far is not None and len(far):
-            clear[far] = tt2.argmin(axis=1) == view.point_column[far]
-        return clear
-
-    def _far_candidates(self, vi: _ViewIndex, view: RoomView, x: float, y: float) -> np.ndarray:
-        """The other rooms' object points whose sight line from ``(x, y)`` can leave
-        the room: those within the angle of one of its wall openings.
-
-        From a point strictly inside the room, a sight line to a point outside it
-        leaves the room's rectangle once; where a wall covers the crossing, that wall
-        is entered before the object's own box (which lies outside the room), so the
-        point is hidden whatever else lies on the line. The lines through an opening
-        (a door gap, widened by a margin) are the ones that need casting.
-        """
-        r = view.rect
-        if not (r.x0 < x < r.x1 and r.y0 < y < r.y1):
-            return vi.far
-        if not vi.openings:
-            return vi.far[vi.far_always]
-        cols = []
-        for (ax, ay), (bx, by) in vi.openings:
-            ux, uy, wx, wy = ax - x, ay - y, bx - x, by - y
-            if ux * wy - uy * wx < 0:
-                ux, uy, wx, wy = wx, wy, ux, uy
-            # d lies in the cone from u counter-clockwise to w: u x d >= 0, d x w >= 0.
-            cols.append((-uy, ux))
-            cols.append((wy, -wx))
-        normals = np.array(cols).T
-        side = self._rel[vi.far] @ normals >= 0.0
-        ok = np.logical_or.reduce(side[:, 0::2] & side[:, 1::2], axis=1) | vi.far_always
-        return vi.far[ok]
 
     def _index(self, view: RoomView) -> _ViewIndex:
         """The static index arrays of ``view`` (built once per room)."""
@@ -575,13 +503,13 @@ class _ViewIndex:
     """Index arrays of one room view that a frame needs, fixed by the static geometry.
 
     ``local``/``far``: positions in ``view.points`` of this room's and of other rooms'
-    object points, with the column of each owner's box in ``view.local`` /
-    ``view.reach``; ``pass1``: the targets cast against ``view.local`` (this room's
-    points, then every door marker). ``obj_starts``/``door_starts`` start each
-    object's (door's) run of consecutive points; ``group_starts`` are both, as rows of
-    ``view.targets``. ``openings``: the parts of the room's
-    boundary that no wall covers, as segments widened by a margin; ``far_always``:
-    far points whose object's box reaches into the room (always cast).
+    object points, with the column of each owner's box in ``view.local``
+    (``local_col``) / ``view.reach`` (``far_col``). ``obj_starts``/``door_starts``
+    start each object's (door's) run of consecutive points; ``group_starts`` are
+    both, as rows of ``view.targets``. ``openings``: the parts of the room's boundary
+    that no wall covers, as segments ``(ax, ay, bx, by)`` widened by a margin;
+    ``far_always``: far points whose object's box reaches into the room (always
+    cast); ``rect``: the room's rectangle ``(x0, y0, x1, y1)``.
     """
 
     view: RoomView
@@ -590,14 +518,15 @@ class _ViewIndex:
     local: np.ndarray
     local_col: np.ndarray
     far: np.ndarray
+    far_col: np.ndarray
     far_always: np.ndarray
-    pass1: np.ndarray
     obj_starts: np.ndarray
     obj_owner: np.ndarray
     door_starts: np.ndarray
     door_owner: np.ndarray
     group_starts: np.ndarray
-    openings: tuple[tuple[tuple[float, float], tuple[float, float]], ...]
+    openings: np.ndarray
+    rect: np.ndarray
     padded_center: np.ndarray
     padded_half: np.ndarray
 
@@ -626,14 +555,15 @@ class _ViewIndex:
             local=local,
             local_col=view.point_column[local],
             far=far,
+            far_col=view.point_column[far],
             far_always=far_always,
-            pass1=np.concatenate([local, n_points + np.arange(n_doors)]),
             obj_starts=obj_starts,
             obj_owner=owner[obj_starts],
             door_starts=door_starts,
             door_owner=downer[door_starts],
             group_starts=np.concatenate([obj_starts, n_points + door_starts]).astype(np.int64),
-            openings=openings,
+            openings=np.array(openings, dtype=float).reshape(-1, 4),
+            rect=np.array((r.x0, r.y0, r.x1, r.y1)),
             padded_center=np.array(((r.x0 + r.x1) / 2, (r.y0 + r.y1) / 2)),
             padded_half=np.array(((r.x1 - r.x0) / 2 + pad, (r.y1 - r.y0) / 2 + pad)),
         )
@@ -691,10 +621,8 @@ def _openings(
     return tuple(out)
 
 
-#: Row-wise reductions without ``ndarray.min``/``any``/``all``'s Python wrappers.
-_min_rows = functools.partial(np.minimum.reduce, axis=1)
+#: A row-wise ``any`` without ``ndarray.any``'s Python wrapper.
 _any_rows = functools.partial(np.logical_or.reduce, axis=1)
-_all_rows = functools.partial(np.logical_and.reduce, axis=1)
 
 
 def _restamp(detections: tuple | None, stamp: Pose) -> tuple | None:
