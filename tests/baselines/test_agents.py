@@ -99,3 +99,71 @@ def test_run_episodes_with_the_stall_guard_does_not_repeat_a_behavior_that_chang
     assert plain.actions == (explore,) * 5 and plain.truncated
     (guarded,) = run_episodes(stall_env(max_steps=5), keeps_exploring, 1, stall_guard=True)
     assert guarded.actions == (explore, find) and guarded.success
+
+
+class _Stand:
+    """The parts of a HouseEnv the oracle reads, set by hand."""
+
+    def __init__(self, layout, room):
+        from types import SimpleNamespace
+
+        self.unwrapped = self
+        self.layout = layout
+        self.last_result = None
+        self.room = room
+        self.world = SimpleNamespace(current_room=lambda: self.room, total_ticks=0, pose=None)
+        self.enter(room)
+        self.perception = SimpleNamespace(
+            is_explored=lambda: True, door_to=lambda place: {"p1": "d0"}[place]
+        )
+
+    def enter(self, room):
+        """Stand in the middle of ``room``."""
+        from types import SimpleNamespace
+
+        r = self.layout.room(room).rect
+        self.room = room
+        self.world.pose = SimpleNamespace(x=(r.x0 + r.x1) / 2, y=(r.y0 + r.y1) / 2, theta=0.0)
+
+
+def test_oracle_crosses_a_target_room_it_cannot_recognise_before_exploring_it_again():
+    from types import SimpleNamespace
+
+    from wrra.envs.layout import Door, HouseLayout, HouseObject, Rect, Room, Start
+    from wrra.navigation.vocabulary import EXPLORATION, FIND_DOOR
+    from wrra.relational import Situation
+
+    # a -d0- b -d1- c, the target class only in b.
+    layout = HouseLayout(
+        "cross",
+        (
+            Room("a", "LivingRoom", Rect(0, 0, 4, 4)),
+            Room("b", "Kitchen", Rect(4, 0, 8, 4)),
+            Room("c", "BedRoom", Rect(8, 0, 12, 4)),
+        ),
+        (Door("d0", ("a", "b"), (4.0, 2.0), 0.9), Door("d1", ("b", "c"), (8.0, 2.0), 0.9)),
+        (HouseObject("o", "Refrigerator", "b", (6.0, 3.5, 0.0), (0.6, 0.6)),),
+        Start("a", (2.0, 2.0, 0.0)),
+        "Kitchen",
+    )
+    env = _Stand(layout, "a")
+    agent = OracleAgent()
+    through, go_d0, go_d1 = (
+        Atom("goToNextPlace", ("p1",)),
+        Atom("goToDoor", ("d0",)),
+        Atom("goToDoor", ("d1",)),
+    )
+    valid = (EXPLORATION, FIND_DOOR, through, go_d0)
+    situation = Situation()
+    assert agent(env, situation, valid) == through
+    env.enter("b")
+    env.world.total_ticks = 100
+    env.last_result = SimpleNamespace(failure=None)
+    # Two explorations, then (the room still unrecognised) across it: not back
+    # through the door it came in by while another is in view, and only then again.
+    assert [agent(env, situation, valid) for _ in range(2)] == [EXPLORATION] * 2
+    assert agent(env, situation, (EXPLORATION, FIND_DOOR)) == FIND_DOOR
+    assert agent(env, situation, (EXPLORATION, FIND_DOOR, go_d0, go_d1)) == go_d1
+    assert agent(env, situation, valid) == EXPLORATION
+    assert agent(env, situation, valid) == EXPLORATION
+    assert agent(env, situation, valid) == go_d0

@@ -79,7 +79,9 @@ class OracleAgent:
     SPL. When the same behavior toward a door fails twice in an episode, it takes the
     next-best route, without that door. A room of the target class is recognised by
     the objects seen in it: the oracle heads for the nearest one that holds objects,
-    and gives up a room that two explorations did not recognise.
+    and gives up a room that two explorations did not recognise. When every room of
+    the target class is given up, it crosses the room it is in toward another of its
+    doors (so that perception sees the room from elsewhere) and explores it again.
     """
 
     #: Explorations of a room of the target class before the oracle tries another.
@@ -91,6 +93,7 @@ class OracleAgent:
         self._failures: dict[tuple[str | None, Atom], int] = {}
         self._avoid: set[str] = set()
         self._explored: dict[str, int] = {}
+        self._entered: dict[str, str] = {}
 
     def __call__(self, env: Any, situation: Situation, valid: tuple[Atom, ...]) -> Atom:
         base = env.unwrapped
@@ -98,7 +101,9 @@ class OracleAgent:
         here = base.world.current_room()
         if result is None and self._last is not None and base.world.total_ticks == 0:
             self._last, self._last_door = None, None  # a new episode
-            self._failures, self._avoid, self._explored = {}, set(), {}
+            self._failures, self._avoid, self._explored, self._entered = {}, set(), {}, {}
+        if self._last is not None and self._last.predicate == "goToNextPlace" and here:
+            self._entered[here] = self._last_door or ""
         if result is not None and result.failure is not None and self._last is not None:
             key = (here, self._last)
             self._failures[key] = self._failures.get(key, 0) + 1
@@ -117,8 +122,28 @@ class OracleAgent:
             route = oracle_route(layout)
         self._last, self._last_door = self._choose(base, route, valid)
         if self._last == EXPLORATION and here is not None:
-            self._explored[here] = self._explored.get(here, 0) + 1
+            if self._explored.get(here, 0) >= self.EXPLORATIONS_PER_ROOM:
+                # Every target room is given up and this is one: exploring it from
+                # where it was explored twice would see the same again.
+                self._last, self._last_door = self._cross(base, here, valid)
+                if self._last != FIND_DOOR:
+                    self._explored[here] = 0
+            else:
+                self._explored[here] = self._explored.get(here, 0) + 1
         return self._last
+
+    def _cross(self, base: Any, here: str, valid: tuple[Atom, ...]) -> tuple[Atom, str | None]:
+        """``goToDoor`` toward a door of room ``here``, the one it was entered by last
+        (or ``findDoor()`` when no door of it is in view)."""
+        entered = self._entered.get(here)
+        doors = sorted(
+            (d.id for d in base.layout.doors if here in d.rooms), key=lambda d: d == entered
+        )
+        for door in doors:
+            go = Atom("goToDoor", (door,))
+            if go in valid:
+                return go, door
+        return FIND_DOOR, None
 
     def _recognisable(self, layout: Any) -> Any:
         """``layout`` with the target class taken from the rooms that cannot end the
