@@ -203,3 +203,24 @@ def test_an_object_glimpsed_through_two_doors_leaves_the_room_between_once_measu
     assert env.perception.map_builder.place_of("shower1") != "p2"
     assert "shower1" not in env.semantic_map.place("p2").objects
     assert not terminated and not situation.holds("inRoom", "bathroom")
+
+
+def test_the_walls_keep_the_heading_estimate_under_hard_noise():
+    # Explorations turn the robot round in place again and again: under "hard" turn
+    # noise the odometer's heading drifts by degrees a turn, and the walls in the
+    # laser scans take it back.
+    def heading_errors(walls: bool) -> list[float]:
+        env = HouseEnv(family="eval", world_config="hard")
+        out = []
+        for seed in range(4):
+            env.reset(seed=seed)
+            env.perception.estimator.wall_heading = walls
+            for _ in range(3):
+                env.step("exploration()")
+                est, true = env.perception.pose_estimate, env.world.pose
+                out.append(abs(math.remainder(est.theta - true.theta, 2 * math.pi)))
+        return out
+
+    with_walls, without = heading_errors(True), heading_errors(False)
+    assert max(with_walls) < 0.05
+    assert sum(with_walls) < 0.5 * sum(without)

@@ -58,6 +58,17 @@ def test_laser_passes_the_door_gap_and_stops_at_its_range():
     assert world.sense().laser[22] == pytest.approx(7.95 - 2.0)
 
 
+def test_laser_noise_is_on_returns_only():
+    # Through the door gap the middle beam hits nothing within range: a scanner reports
+    # no return there, however noisy its ranges are.
+    world = World(layout(start=(2.0, 2.0, 0.0)), WorldConfig(laser_noise_m=0.05))
+    scans = np.array([world.sense().laser for _ in range(40)])
+    assert (scans[:, 22] == world.config.laser_range_m).all()
+    # The first beam hits the wall x = 4 below the gap (3.95 - 2 m): noisy returns.
+    assert scans[:, 0].std() > 0.02
+    assert abs(scans[:, 0].mean() - 1.95) < 0.03
+
+
 def test_laser_hits_a_rotated_object():
     # A 1 x 0.2 board turned by 90 degrees stands across the beam at x = 3.
     board = box("b1", "a", 3.0, 2.0, w=1.0, d=0.2, theta=math.pi / 2)

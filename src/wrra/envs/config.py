@@ -139,7 +139,8 @@ class WorldConfig:
     """Standard deviation in radians of the bearing of each camera detection (and of
     the direction a door marker faces)."""
     laser_noise_m: float = 0.0
-    """Standard deviation in metres of each laser range."""
+    """Standard deviation in metres of each laser range that hit something (a beam
+    that hit nothing reads ``laser_range_m``, exactly)."""
     odometer_noise_m: float = 0.0
     """Odometry position drift: standard deviation in metres of the forward and the
     sideways error of each motion, per square root of the metres driven (a random

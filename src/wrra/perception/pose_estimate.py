@@ -1,4 +1,5 @@
-"""The robot's pose estimate: odometry, corrected when a door marker is seen again.
+"""The robot's pose estimate: odometry, corrected when a door marker is seen again
+and, for the heading, by the walls in every laser scan.
 
 Door markers are the landmarks (the paper's QR codes): the first sighting of a door
 places it in the map from the current estimate; every later sighting compares where
@@ -7,6 +8,13 @@ agreement. The gain is a scalar Kalman gain per quantity (position, heading): th
 estimate's variance grows with the odometry's random walk and shrinks at each
 correction, a landmark keeps the variance the estimate had when it was placed.
 The map frame is the odometry frame at the start of the episode.
+
+Walls run along two perpendicular directions in every house, and a laser scan sees
+them (:mod:`wrra.perception.wall_heading`): their direction in the first scans, while
+the heading is still exact, is kept, and each later scan that sees straight walls
+corrects the heading toward it with the same kind of gain. Door markers alone are
+too few for this: a full turn in place under strong turn noise bends the heading by
+several degrees, and a room may have one door.
 
 A real robot's localisation runs continuously, not between tasks: heading drift
 over one long behavior (a search turning many times) would otherwise bend the map
@@ -31,8 +39,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from wrra.angles import wrap_angle
 from wrra.perception.detections import DoorDetection, Pose, SensorFrame
+from wrra.perception.wall_heading import fold, wall_direction
 
 __all__ = ["DoorLandmark", "FrameLog", "PoseEstimator"]
 
@@ -71,6 +82,8 @@ class PoseEstimator:
         odometer_turn_noise_rad: Its heading drift per sqrt(radian) turned.
         range_noise_m: Standard deviation of a marker's range.
         bearing_noise_rad: Standard deviation of a marker's bearing and facing.
+        laser_noise_m: Standard deviation of a laser range.
+        wall_heading: Correct the heading by the walls in the laser scans.
     """
 
     def __init__(
@@ -81,6 +94,8 @@ class PoseEstimator:
         odometer_turn_noise_rad: float = 0.0,
         range_noise_m: float = 0.0,
         bearing_noise_rad: float = 0.0,
+        laser_noise_m: float = 0.0,
+        wall_heading: bool = True,
     ) -> None:
         for name, value in (
             ("odometer_noise_m", odometer_noise_m),
@@ -88,6 +103,7 @@ class PoseEstimator:
             ("odometer_turn_noise_rad", odometer_turn_noise_rad),
             ("range_noise_m", range_noise_m),
             ("bearing_noise_rad", bearing_noise_rad),
+            ("laser_noise_m", laser_noise_m),
         ):
             if not math.isfinite(value) or value < 0:
                 raise ValueError(f"PoseEstimator: {name} must be a number >= 0, got {value!r}")
@@ -96,6 +112,8 @@ class PoseEstimator:
         self.odometer_turn_noise_rad = odometer_turn_noise_rad
         self.range_noise_m = range_noise_m
         self.bearing_noise_rad = bearing_noise_rad
+        self.laser_noise_m = laser_noise_m
+        self.wall_heading = wall_heading
         self.exact = (
             odometer_noise_m == 0 and odometer_noise_rad == 0 and (odometer_turn_noise_rad == 0)
         )
@@ -110,6 +128,7 @@ class PoseEstimator:
             odometer_turn_noise_rad=config.odometer_turn_noise_rad,  # type: ignore[attr-defined]
             range_noise_m=config.range_noise_m,  # type: ignore[attr-defined]
             bearing_noise_rad=config.bearing_noise_rad,  # type: ignore[attr-defined]
+            laser_noise_m=config.laser_noise_m,  # type: ignore[attr-defined]
         )
 
     # -- state --------------------------------------------------------------------
@@ -122,6 +141,10 @@ class PoseEstimator:
         self._var_xy = 0.0
         self._var_th = 0.0
         self._landmarks: dict[str, DoorLandmark] = {}
+        # The walls' direction modulo a quarter turn, and its variance (None: no scan
+        # has shown straight walls yet).
+        self._walls: float | None = None
+        self._walls_var = 0.0
         # id(frame) -> (frame, its pose): the frame is kept so that its id is not reused.
         self._frames: dict[int, tuple[SensorFrame, Pose]] = {}
         self._pose = odometry
@@ -157,6 +180,8 @@ class PoseEstimator:
             self._var_th,
             dict(self._landmarks),
             self._pose,
+            self._walls,
+            self._walls_var,
         )
 
     # -- prediction and correction -------------------------------------------------
@@ -196,10 +221,42 @@ class PoseEstimator:
         if done is not None and done[0] is frame:
             return done[1]
         pose = self.predict(frame.origin) if frame.origin is not None else self._pose
+        if frame.laser is not None and frame.laser_angles is not None:
+            pose = self.observe_scan(frame.laser_angles, frame.laser, frame.laser_range)
         for door in frame.doors or ():
             pose = self.observe_door(door)
         self._frames[id(frame)] = (frame, pose)
         return pose
+
+    def observe_scan(self, angles: np.ndarray, ranges: np.ndarray, max_range: float) -> Pose:
+        """Correct the heading by the walls in one laser scan; returns the estimate.
+
+        The first scans that show straight walls give their direction (while the
+        heading's variance is small, mostly they); every later one splits the
+        disagreement between the heading and that direction by their variances. A
+        disagreement beyond three standard deviations (a view of rotated furniture)
+        is not used.
+        """
+        if self.exact or not self.wall_heading:
+            return self._pose
+        p = self._pose
+        seen = wall_direction(angles, ranges, max_range, p.theta, self.laser_noise_m)
+        if seen is None:
+            return p
+        if self._walls is None:
+            self._walls, self._walls_var = seen.offset, seen.variance + self._var_th
+            return p
+        # The heading is too large by e where the walls look turned by e.
+        e = fold(seen.offset - self._walls)
+        total = self._var_th + self._walls_var + seen.variance
+        if e * e > 9.0 * total:
+            return p
+        k_heading, k_walls = self._var_th / total, self._walls_var / total
+        self._walls = fold(self._walls + k_walls * e)
+        self._walls_var *= 1.0 - k_walls
+        self._var_th *= 1.0 - k_heading
+        self._set_estimate(Pose(p.x, p.y, p.theta - k_heading * e))
+        return self._pose
 
     def forget_frames(self) -> None:
         """Drop the record of folded frames (perception has read their poses)."""
