@@ -283,15 +283,17 @@ class SensorSuite:
                 vi.padded_center,
                 vi.padded_half,
             )
-            hit = laser_out < 1.0
-            laser_out *= c.laser_range_m
             if c.laser_noise_m > 0:
                 # Only a return carries range noise: a beam that hit nothing reads
                 # the full range, as a scanner reports no return (noise there would
                 # put phantom obstacles just short of the range).
+                hit = laser_out < 1.0
+                laser_out *= c.laser_range_m
                 noise = rng.normal(0.0, c.laser_noise_m, len(beams))
                 noisy = np.clip(laser_out + noise, 0.0, c.laser_range_m)
                 laser_out = np.where(hit, noisy, laser_out)
+            else:
+                laser_out *= c.laser_range_m
         groups = None
         if cams:
             if self._clear is None:

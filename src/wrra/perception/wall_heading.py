@@ -21,6 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wrra.angles import wrap_angle
+
 __all__ = ["WallDirection", "fold", "wall_direction"]
 
 #: Beams between the two ends of a run.
@@ -104,7 +106,7 @@ def wall_direction(
     mean = math.atan2(
         float(np.sum(length * np.sin(4 * phi))), float(np.sum(length * np.cos(4 * phi)))
     )
-    dev = np.angle(np.exp(1j * (4 * phi - mean))) / 4
+    dev = wrap_angle(4 * phi - mean) / 4
     near = np.abs(dev) <= INLIER_RAD
     if near.sum() < MIN_RUNS:
         return None
