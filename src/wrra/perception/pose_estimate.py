@@ -3,11 +3,15 @@ and, for the heading, by the walls in every laser scan.
 
 Door markers are the landmarks (the paper's QR codes): the first sighting of a door
 places it in the map from the current estimate; every later sighting compares where
-the marker is seen with where the map has it and pulls the estimate towards
-agreement. The gain is a scalar Kalman gain per quantity (position, heading): the
-estimate's variance grows with the odometry's random walk and shrinks at each
-correction, a landmark keeps the variance the estimate had when it was placed.
-The map frame is the odometry frame at the start of the episode.
+the marker is seen with where the map has it and splits the disagreement between the
+estimate and the marker. The gains are scalar Kalman gains per quantity (position,
+heading): the estimate's variance grows with the odometry's random walk and shrinks
+at each correction; a marker is placed with the estimate's variance plus its
+sighting's (a door glimpsed from 4 m away under bearing noise may be half a metre
+off) and is refined by each closer look, so a poor first sighting does not drag the
+estimate after it. A sighting that disagrees beyond its noise is not used (cross-
+correlations between the estimate and the markers are not tracked: this is not a
+full EKF-SLAM). The map frame is the odometry frame at the start of the episode.
 
 Walls run along two perpendicular directions in every house, and a laser scan sees
 them (:mod:`wrra.perception.wall_heading`): their direction in the first scans, while
@@ -45,7 +49,14 @@ from wrra.angles import wrap_angle
 from wrra.perception.detections import DoorDetection, Pose, SensorFrame
 from wrra.perception.wall_heading import fold, wall_direction
 
-__all__ = ["DoorLandmark", "FrameLog", "PoseEstimator"]
+__all__ = ["FACE_GATE_CHI2", "GATE_CHI2", "DoorLandmark", "FrameLog", "PoseEstimator"]
+
+#: A door sighting whose squared disagreement with the map's position exceeds this
+#: many times its variance is not used: the 99.7 % point of a chi-square with two
+#: degrees of freedom.
+GATE_CHI2 = 11.6
+#: The same for the face's direction (one degree of freedom: three sigma).
+FACE_GATE_CHI2 = 9.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -58,7 +69,10 @@ class DoorLandmark:
         normals: Map-frame directions (radians) of the marker faces seen so far, one
             per side of the wall (each points into the room it was seen from).
         width: The gap width the marker encodes (metres), ``None`` if unknown.
-        variance: Position variance (m²) the estimate had when the door was placed.
+        variance: Variance (m², per axis) of ``position``: the estimate's when the
+            door was placed plus that sighting's own, shrunk by every later sighting.
+        face_variances: Variance (rad²) of each of ``normals``, in the same order
+            (missing entries count as 0).
     """
 
     id: str
@@ -66,11 +80,16 @@ class DoorLandmark:
     normals: tuple[float, ...]
     width: float | None
     variance: float
+    face_variances: tuple[float, ...] = ()
 
     @property
     def wall_direction(self) -> float | None:
         """The wall's direction (radians, modulo pi) or ``None`` with no face seen."""
         return None if not self.normals else wrap_angle(self.normals[0] + math.pi / 2)
+
+    def face_variance(self, k: int) -> float:
+        """The variance (rad²) of face ``k``."""
+        return self.face_variances[k] if k < len(self.face_variances) else 0.0
 
 
 class PoseEstimator:
@@ -271,48 +290,72 @@ class PoseEstimator:
 
     def observe_door(self, door: DoorDetection) -> Pose:
         """Place a door marker seen for the first time, or correct the estimate with
-        one seen before; returns the estimate."""
+        one seen before; returns the estimate.
+
+        A marker is placed with the variance of the estimate plus that of the
+        sighting (range noise along the line of sight, bearing noise across it), so a
+        door first glimpsed from afar is not trusted like one seen close up. A later
+        sighting splits its disagreement with the map between the estimate and the
+        marker by their variances (the face's direction corrects the heading the same
+        way), and one beyond :data:`GATE_CHI2` (:data:`FACE_GATE_CHI2`) is not used:
+        it disagrees with both by more than their noise explains.
+        """
         p = self._pose
         seen = self.door_position(door)
         facing = None if door.facing is None else wrap_angle(p.theta + door.facing)
         mark = self._landmarks.get(door.door_id)
+        r_var = self.range_noise_m**2 + (door.range * self.bearing_noise_rad) ** 2
+        f_var = self.bearing_noise_rad**2
         if mark is None:
             self._landmarks[door.door_id] = DoorLandmark(
                 door.door_id,
                 seen,
                 () if facing is None else (facing,),
                 door.width,
-                self._var_xy,
+                self._var_xy + r_var,
+                () if facing is None else (self._var_th + f_var,),
             )
             return p
-        if self.exact:
-            self._add_face(mark, facing)
-            return p
-        r_var = self.range_noise_m**2 + (door.range * self.bearing_noise_rad) ** 2
         x, y, th = p.x, p.y, p.theta
-        # Heading first, from the marker's face (it fixes the wall's direction).
-        face = None if facing is None else _closest(mark.normals, facing)
-        if face is not None and self._var_th > 0:
-            k = self._var_th / (self._var_th + mark.variance / 4.0 + 2 * self.bearing_noise_rad**2)
-            th = wrap_angle(th + k * wrap_angle(face - facing))
-            self._var_th *= 1.0 - k
-            a = th + door.bearing
-            seen = (x + door.range * math.cos(a), y + door.range * math.sin(a))
-        if self._var_xy > 0:
-            k = self._var_xy / (self._var_xy + mark.variance + r_var)
-            x += k * (mark.position[0] - seen[0])
-            y += k * (mark.position[1] - seen[1])
-            self._var_xy *= 1.0 - k
-        self._set_estimate(Pose(x, y, th))
-        self._add_face(mark, facing)
-        return self._pose
-
-    def _add_face(self, mark: DoorLandmark, facing: float | None) -> None:
-        if facing is None or _closest(mark.normals, facing) is not None:
-            return
-        self._landmarks[mark.id] = DoorLandmark(
-            mark.id, mark.position, (*mark.normals, facing), mark.width, mark.variance
+        normals, face_vars = (
+            list(mark.normals),
+            [mark.face_variance(k) for k in range(len(mark.normals))],
         )
+        k_face = None if facing is None else _closest_index(mark.normals, facing)
+        # Heading first, from the marker's face (it fixes the wall's direction).
+        if k_face is not None:
+            e = wrap_angle(normals[k_face] - facing)  # the heading is short by e
+            var_th = 0.0 if self.exact else self._var_th
+            total = var_th + face_vars[k_face] + f_var
+            if total > 0 and e * e <= FACE_GATE_CHI2 * total:
+                k_head, k_mark = var_th / total, face_vars[k_face] / total
+                th = wrap_angle(th + k_head * e)
+                normals[k_face] = wrap_angle(normals[k_face] - k_mark * e)
+                face_vars[k_face] *= 1.0 - k_mark
+                if not self.exact:
+                    self._var_th *= 1.0 - k_head
+                a = th + door.bearing
+                seen = (x + door.range * math.cos(a), y + door.range * math.sin(a))
+        position, variance = mark.position, mark.variance
+        var_xy = 0.0 if self.exact else self._var_xy
+        total = var_xy + variance + r_var
+        nx, ny = position[0] - seen[0], position[1] - seen[1]
+        if total > 0 and nx * nx + ny * ny <= GATE_CHI2 * total:
+            k_pose, k_mark = var_xy / total, variance / total
+            x, y = x + k_pose * nx, y + k_pose * ny
+            position = (position[0] - k_mark * nx, position[1] - k_mark * ny)
+            variance *= 1.0 - k_mark
+            if not self.exact:
+                self._var_xy *= 1.0 - k_pose
+        if facing is not None and k_face is None:  # the wall's other side
+            normals.append(facing)
+            face_vars.append(self._var_th + f_var)
+        self._landmarks[mark.id] = DoorLandmark(
+            mark.id, position, tuple(normals), mark.width, variance, tuple(face_vars)
+        )
+        if not self.exact and (x, y, th) != (p.x, p.y, p.theta):
+            self._set_estimate(Pose(x, y, th))
+        return self._pose
 
     def _set_estimate(self, pose: Pose) -> None:
         """Make ``pose`` the estimate for the current odometry reading."""
@@ -324,11 +367,11 @@ class PoseEstimator:
         self._pose = Pose(pose.x, pose.y, wrap_angle(pose.theta))
 
 
-def _closest(normals: tuple[float, ...], facing: float) -> float | None:
-    """The stored face within 90 degrees of ``facing`` (the same side), if any."""
-    for n in normals:
+def _closest_index(normals: tuple[float, ...], facing: float) -> int | None:
+    """The index of the stored face within 90 degrees of ``facing`` (the same side)."""
+    for k, n in enumerate(normals):
         if abs(wrap_angle(n - facing)) < math.pi / 2:
-            return n
+            return k
     return None
 
 
