@@ -224,3 +224,28 @@ def test_the_walls_keep_the_heading_estimate_under_hard_noise():
     with_walls, without = heading_errors(True), heading_errors(False)
     assert max(with_walls) < 0.05
     assert sum(with_walls) < 0.5 * sum(without)
+
+
+def test_after_go_to_door_the_door_is_in_view_under_a_camera_that_misses_half_its_frames():
+    # A camera that reads a marker in half its frames, and an odometer that drifts:
+    # a goToDoor that arrived leaves the door in view and the next place reachable.
+    config = WorldConfig.preset("realistic", detection_probability=0.5)
+    env = HouseEnv(family="eval", world_config=config)
+    agent = OracleAgent()
+    arrived = 0
+    for seed in range(6):
+        situation, info = env.reset(seed=seed)
+        for _ in range(12):
+            behavior = agent(env, situation, tuple(info["valid_behaviors"]))
+            situation, _, terminated, truncated, info = env.step(behavior)
+            behavior = str(behavior)
+            if behavior.startswith("goToDoor") and info["failure"] is None:
+                arrived += 1
+                door = behavior[len("goToDoor(") : -1]
+                assert situation.holds("seeNonVisitedDoor", door) or situation.holds(
+                    "seeVisitedDoor", door
+                ), (seed, behavior)
+                assert any(str(b).startswith("goToNextPlace") for b in info["valid_behaviors"])
+            if terminated or truncated:
+                break
+    assert arrived >= 10

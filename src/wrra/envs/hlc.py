@@ -108,6 +108,8 @@ _MAX_HIDDEN_VISITS = 3
 _APPROACH_M = 2.0
 #: Hits this close (metres) to a door's centre along its normal are its own wall.
 _JAMB_M = 0.2
+#: Door-camera frames goToDoor waits at the front for the door's marker to be read.
+_MARKER_FRAMES = 6
 #: goToDoor refines its goal at most this many times.
 _MAX_REFINES = 6
 #: The recovery step that clears the costmap (once per behavior, before ``no_route``).
@@ -306,6 +308,7 @@ class Controller:
             turn_to(m, math.atan2(centre[1] - p.y, centre[0] - p.x))
             brake(m)
             if robot.at_door() == door_id:
+                self._read_marker(m, door_id)
                 return self._finish(m, Outcome.SUCCEEDED, None, f"at door {door_id}")
             raise _Failed("missed", f"ended away from the front of door {door_id!r}")
 
@@ -527,6 +530,24 @@ class Controller:
         full_turn(m)
         m.recoveries.append("replan")
         return self._plan(m, goal)
+
+    def _read_marker(self, m: Motion, door_id: str) -> None:
+        """Stand still until the door camera reads ``door_id``'s marker, for at most
+        :data:`_MARKER_FRAMES` of its frames (or what is left of the tick budget).
+
+        At the front of a door and facing it, the camera sees its marker; one that
+        reads a marker in a frame with probability 0.7 misses it in the last three
+        frames of the approach once in 37 times, and the behavior then ended with the
+        door out of the situation and no way through it but another search."""
+        c = self.robot.config
+        period = max(1, round(1.0 / (c.door_camera_rate_hz * c.dt_s)))
+        try:
+            for _ in range(_MARKER_FRAMES * period):
+                if any(d.door_id == door_id for d in self.robot.doors):
+                    return
+                m.tick(0.0, 0.0)
+        except Timeout:
+            return
 
     def _front_depth(self, centre: Point, normal: Point, depth: float) -> float:
         """How far from a door's ``centre`` along ``normal`` to stand: ``depth``, or

@@ -46,8 +46,9 @@ Vocabulary, for the current place ``P``:
   ``d`` seen now. A door is seen now when the last frame detected it, or one of
   the last :data:`DOOR_TRACK_FRAMES` door-camera frames of the behavior did (after
   any door crossing) and, from the current pose estimate, it lies no further off
-  the camera's axis and no further away than it did then (so it is still in view):
-  one frame that misses a marker in front of the robot does not take the door away.
+  the camera's axis and no further away than it did then, up to the jitter of a
+  noisy estimate (:data:`TRACK_SLACK`; so it is still in view): one frame that
+  misses a marker in front of the robot does not take the door away.
   ``allDoorsVisited()`` if ``P``'s doors have been surveyed (an ``exploration()``
   ran in ``P``, or a ``findDoor()`` there searched in vain), ``P`` has a known door
   (one ever seen while in ``P``, also during a behavior) and every known door of
@@ -111,6 +112,7 @@ __all__ = [
     "DOOR_TRACK_FRAMES",
     "FACE_SIDE_M",
     "REIDENTIFY_INSIDE_M",
+    "TRACK_SLACK",
     "SituationInference",
 ]
 
@@ -147,6 +149,13 @@ SIGHTINGS_KEPT = 6
 #: running once in a thousand (once in 37) times, in one frame once in 10 (3).
 DOOR_TRACK_FRAMES = 3
 _ROUND_OFF = 1e-9
+#: How much further off the camera's axis (radians) and further away (metres) than
+#: when it was detected a tracked door may lie under odometry noise: a noisy odometer
+#: moves the estimate a little even while the robot stands still (its error grows
+#: with the square root of the distance, so a micrometre of settling reads as
+#: tens of micrometres), which a comparison up to round-off took for the door
+#: leaving the view.
+TRACK_SLACK = (0.02, 0.02)
 
 IN_TARGET_ROOM = Atom("inTargetRoom")
 IN_UNKNOWN_ROOM = Atom("inUnknownRoom")
@@ -743,6 +752,7 @@ class SituationInference:
         current estimate (see :data:`DOOR_TRACK_FRAMES`)."""
         est = self.estimator
         now = est.pose
+        slack_rad, slack_m = (_ROUND_OFF, _ROUND_OFF) if est.exact else TRACK_SLACK
         doors: set[str] = set()
         for pose, detections in self._door_track:
             for door in detections:
@@ -751,10 +761,11 @@ class SituationInference:
                 cx, cy = est.door_position(door, pose)
                 off_axis = abs(wrap_angle(math.atan2(cy - now.y, cx - now.x) - now.theta))
                 # No further off the axis and no further away than when detected (up
-                # to round-off): then it lies in the camera's field of view and range.
+                # to round-off, or a noisy estimate's jitter): then it lies in the
+                # camera's field of view and range.
                 if (
-                    off_axis <= abs(door.bearing) + _ROUND_OFF
-                    and math.hypot(cx - now.x, cy - now.y) <= door.range + _ROUND_OFF
+                    off_axis <= abs(door.bearing) + slack_rad
+                    and math.hypot(cx - now.x, cy - now.y) <= door.range + slack_m
                 ):
                     doors.add(door.door_id)
         return doors
