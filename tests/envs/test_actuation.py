@@ -140,3 +140,24 @@ def test_every_behavior_respects_its_own_bound():
     assert robot.explore().ticks == 11
     r = robot.go_to_door("d1")
     assert r.outcome is Outcome.TIMED_OUT and r.ticks == 13
+
+
+def test_find_door_ends_facing_the_door_it_found_when_braking_turned_it_out_of_view():
+    # Under a camera that reads a marker in half its frames, the turn that found a
+    # door may brake past it; the behavior then turns back to it.
+    fov = WorldConfig().door_camera_fov_rad
+    found = 0
+    for k in range(24):
+        world = World(
+            house(start=(2.0, 2.0, -math.pi + k * math.pi / 12)),
+            WorldConfig(detection_probability=0.5),
+            rng=np.random.default_rng(k),
+        )
+        result = Controller(world).find_door(ignore=frozenset({"d2"}))
+        if not result.succeeded or result.ticks == 0:  # a door in view from the start
+            continue
+        found += 1
+        pose = world.pose
+        bearing = math.atan2(1.0 - pose.y, 4.0 - pose.x) - pose.theta
+        assert abs(math.remainder(bearing, 2 * math.pi)) < fov / 2, k
+    assert found >= 12

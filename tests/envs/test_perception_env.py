@@ -226,19 +226,23 @@ def test_the_walls_keep_the_heading_estimate_under_hard_noise():
     assert sum(with_walls) < 0.5 * sum(without)
 
 
-def test_after_go_to_door_the_door_is_in_view_under_a_camera_that_misses_half_its_frames():
+def test_a_door_found_or_reached_stays_in_view_under_a_camera_that_misses_half_its_frames():
     # A camera that reads a marker in half its frames, and an odometer that drifts:
-    # a goToDoor that arrived leaves the door in view and the next place reachable.
+    # a findDoor that found a door leaves a door in view, and a goToDoor that arrived
+    # leaves its door in view and the next place reachable.
     config = WorldConfig.preset("realistic", detection_probability=0.5)
     env = HouseEnv(family="eval", world_config=config)
     agent = OracleAgent()
-    arrived = 0
+    arrived = found = 0
     for seed in range(6):
         situation, info = env.reset(seed=seed)
         for _ in range(12):
             behavior = agent(env, situation, tuple(info["valid_behaviors"]))
             situation, _, terminated, truncated, info = env.step(behavior)
             behavior = str(behavior)
+            if behavior == "findDoor()" and info["failure"] is None:
+                found += 1
+                assert situation.holds("seeDoors"), (seed, behavior)
             if behavior.startswith("goToDoor") and info["failure"] is None:
                 arrived += 1
                 door = behavior[len("goToDoor(") : -1]
@@ -248,4 +252,4 @@ def test_after_go_to_door_the_door_is_in_view_under_a_camera_that_misses_half_it
                 assert any(str(b).startswith("goToNextPlace") for b in info["valid_behaviors"])
             if terminated or truncated:
                 break
-    assert arrived >= 10
+    assert arrived >= 10 and found >= 3

@@ -52,6 +52,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from wrra.angles import wrap_angle
 from wrra.envs.costmap import LETHAL_MARGIN_M, LocalMap
 from wrra.envs.llc import (
     WAYPOINT_M,
@@ -110,6 +111,9 @@ _APPROACH_M = 2.0
 _JAMB_M = 0.2
 #: Door-camera frames goToDoor waits at the front for the door's marker to be read.
 _MARKER_FRAMES = 6
+#: findDoor turns to the door it found when it lies this close (radians) to the edge
+#: of the door camera's view, or beyond.
+_VIEW_MARGIN_RAD = 0.1
 #: goToDoor refines its goal at most this many times.
 _MAX_REFINES = 6
 #: The recovery step that clears the costmap (once per behavior, before ``no_route``).
@@ -194,6 +198,7 @@ class Controller:
                 found = self._search_hidden(m, sees_new)
             if found:
                 brake(m)
+                self._keep_in_view(m, known)
                 return self._finish(m, Outcome.SUCCEEDED, None, "new door in view")
             place.surveyed = True
             # Face the next known door counter-clockwise, so that repeated calls cycle
@@ -531,6 +536,25 @@ class Controller:
         m.recoveries.append("replan")
         return self._plan(m, goal)
 
+    def _keep_in_view(self, m: Motion, known: frozenset[str]) -> None:
+        """After a search stopped on a new door: face it if braking from the turn
+        carried it toward the edge of the door camera's view or beyond, and wait for
+        the camera to read its marker (:meth:`_read_marker`)."""
+        robot = self.robot
+        new = [(did, est) for did, est in sorted(self.place.doors.items()) if did not in known]
+        if not new:
+            return
+        p = m.pose
+        did, est = min(new, key=lambda d: _off_heading(p, (d[1].x, d[1].y)))
+        edge = 0.5 * robot.config.door_camera_fov_rad - _VIEW_MARGIN_RAD
+        try:
+            if _off_heading(p, (est.x, est.y)) > edge:
+                turn_to(m, math.atan2(est.y - p.y, est.x - p.x))
+                brake(m)
+        except Timeout:
+            return
+        self._read_marker(m, did)
+
     def _read_marker(self, m: Motion, door_id: str) -> None:
         """Stand still until the door camera reads ``door_id``'s marker, for at most
         :data:`_MARKER_FRAMES` of its frames (or what is left of the tick budget).
@@ -667,6 +691,11 @@ class Controller:
             free = self.place.nearest_free(q)
             points.append(q if free is None else free)
         return points
+
+
+def _off_heading(pose: Pose, point: Point) -> float:
+    """How far (radians) ``point`` lies off ``pose``'s heading."""
+    return abs(wrap_angle(math.atan2(point[1] - pose.y, point[0] - pose.x) - pose.theta))
 
 
 def _facing(frame: tuple[Point, Point] | None, ref: Point) -> tuple[Point, Point] | None:
