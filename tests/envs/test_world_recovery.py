@@ -303,3 +303,17 @@ def test_the_controller_moves_its_map_when_the_pose_source_is_corrected():
     after = robot.place.doors["d1"].center
     assert after == pytest.approx((before[0] + 0.5, before[1]), abs=0.01)
     assert robot.go_to_door("d1").succeeded
+
+
+def test_when_the_spots_that_blocked_close_every_way_they_are_forgotten():
+    # Every drive stalls, so each attempt marks the spots ahead of the robot until
+    # they close every way from it; the behavior then forgets them and tries again
+    # instead of failing no_route from then on (the robot might yet get through).
+    world = World(two_doors(start=(2.0, 2.0, 0.0)), STUCK)
+    robot = Controller(world)
+    failures, forgot = [], False
+    for _ in range(8):
+        failures.append(robot.go_to_door("d1").failure)
+        forgot = forgot or "forget_blocked" in robot.last_motion.recoveries
+        assert robot.last_motion.routes, failures
+    assert forgot and "no_route" not in failures

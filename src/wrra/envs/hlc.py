@@ -37,7 +37,9 @@ goToNextPlace passes a door. When the costmap holds no
 path, the behavior first clears it as move_base's clear-costmap recovery does
 (``clear_costmap``: forget the laser hits, which odometry drift smears across door
 gaps; turn once around so the laser maps the place from here; replan), once per
-behavior; only then does it fail as ``no_route``. When the pose source was corrected
+behavior; if the spots marked blocked still close every way, it forgets them too
+(``forget_blocked``) and turns and replans once more; only then does it fail as
+``no_route``. When the pose source was corrected
 between two behaviors (a door marker seen again), the place's map moves with it, so
 it keeps its place relative to the robot. Every failed behavior carries one of
 :data:`FAILURES` in ``BehaviorResult.failure``.
@@ -534,7 +536,19 @@ class Controller:
         m.recoveries.append("rotate")
         full_turn(m)
         m.recoveries.append("replan")
-        return self._plan(m, goal)
+        route = self._plan(m, goal)
+        if route is None and m.place.blocked:
+            # The spots where earlier drives stalled close every way: they are hints
+            # that a way was blocked from where the robot stood then, not walls, and
+            # with none left the robot tries again rather than give up the place.
+            m.recoveries.append("forget_blocked")
+            m.place.blocked = []
+            m.place.clear_obstacles()
+            m.recoveries.append("rotate")
+            full_turn(m)
+            m.recoveries.append("replan")
+            route = self._plan(m, goal)
+        return route
 
     def _keep_in_view(self, m: Motion, known: frozenset[str]) -> None:
         """After a search stopped on a new door: face it if braking from the turn
