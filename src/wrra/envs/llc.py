@@ -75,7 +75,8 @@ class Motion:
         self.crossed: str | None = None
         #: The gap width each door's marker encodes, by door id (as seen so far).
         self.door_widths: dict[str, float] = {}
-        #: The recovery steps taken, in order (``back_off``, ``rotate``, ``replan``).
+        #: The recovery steps taken, in order (``back_off``, ``rotate``, ``replan``,
+        #: ``clear_costmap``, ``forget_blocked``).
         self.recoveries: list[str] = []
         #: The routes planned, in order (each a tuple of waypoints).
         self.routes: list[tuple[Point, ...]] = []
