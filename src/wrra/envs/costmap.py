@@ -218,6 +218,13 @@ class LocalMap:
         self.blocked.append((float(point[0]), float(point[1])))
         self.add_hits(np.array([point]))
 
+    def forget_blocked(self) -> None:
+        """Forget the spots marked blocked, and with them every obstacle sensed so
+        far (:meth:`clear_obstacles`): the last recovery step when those spots alone
+        close every way."""
+        self.blocked = []
+        self.clear_obstacles()
+
     def clear_obstacles(self) -> None:
         """Forget every laser hit and beam end sensed so far, as move_base's
         clear-costmap recovery resets its obstacle layer: hits taken from poses the

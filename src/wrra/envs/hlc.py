@@ -542,8 +542,7 @@ class Controller:
             # that a way was blocked from where the robot stood then, not walls, and
             # with none left the robot tries again rather than give up the place.
             m.recoveries.append("forget_blocked")
-            m.place.blocked = []
-            m.place.clear_obstacles()
+            m.place.forget_blocked()
             m.recoveries.append("rotate")
             full_turn(m)
             m.recoveries.append("replan")
