@@ -577,9 +577,8 @@ class Controller:
         frames of the approach once in 37 times, and the behavior then ended with the
         door out of the situation and no way through it but another search."""
         c = self.robot.config
-        period = max(1, round(1.0 / (c.door_camera_rate_hz * c.dt_s)))
         try:
-            for _ in range(_MARKER_FRAMES * period):
+            for _ in range(_MARKER_FRAMES * c.period_ticks(c.door_camera_rate_hz)):
                 if any(d.door_id == door_id for d in self.robot.doors):
                     return
                 m.tick(0.0, 0.0)
