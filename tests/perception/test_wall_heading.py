@@ -117,3 +117,62 @@ def test_without_odometry_noise_the_walls_change_nothing():
         SensorFrame(Pose(1.4, 1.1, 0.25), laser=ranges, laser_angles=ANGLES, laser_range=5.0)
     )
     assert pose == Pose(1.4, 1.1, 0.25)
+
+
+def _numpy_direction(angles, ranges, max_range, heading, noise_m):
+    """The scan statistics written with numpy arrays, as a reference for the compiled
+    loops: (offset, variance, runs) or ``None``."""
+    from wrra.perception import wall_heading as wh
+
+    a, r = np.asarray(angles) + heading, np.asarray(ranges)
+    hit = (r < 0.98 * max_range) & (r > 0.05)
+    px, py = r * np.cos(a), r * np.sin(a)
+    i = np.arange(len(r) - wh.SPAN)
+    j = i + wh.SPAN
+    dx, dy = px[j] - px[i], py[j] - py[i]
+    chord = np.hypot(dx, dy)
+    ok = hit[i] & hit[j] & (chord >= wh.MIN_CHORD_M)
+    for k in range(1, wh.SPAN):
+        m = i + k
+        off = np.abs(dx * (py[m] - py[i]) - dy * (px[m] - px[i])) / np.maximum(chord, 1e-9)
+        ok &= hit[m] & (off <= 3.0 * noise_m + wh.STRAIGHT_M)
+    if ok.sum() < wh.MIN_RUNS:
+        return None
+    phi, length = np.arctan2(dy[ok], dx[ok]), chord[ok]
+    mean = math.atan2(np.sum(length * np.sin(4 * phi)), np.sum(length * np.cos(4 * phi)))
+    dev = ((4 * phi - mean + math.pi) % (2 * math.pi) - math.pi) / 4
+    near = np.abs(dev) <= wh.INLIER_RAD
+    if near.sum() < wh.MIN_RUNS:
+        return None
+    w = length[near] ** 2
+    shift = np.sum(w * dev[near]) / np.sum(w)
+    run_var = 2.0 * noise_m**2 / w + wh.RUN_FLOOR_RAD**2
+    model = 2.0 / np.sum(1.0 / run_var)
+    spread = np.sum(w * (dev[near] - shift) ** 2) / np.sum(w) / (near.sum() / 2.0)
+    return fold(mean / 4 + shift), max(model, spread), int(near.sum())
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    st.floats(0.5, 5.5),
+    st.floats(0.5, 3.5),
+    st.floats(-math.pi, math.pi),
+    st.floats(0.0, 0.05),
+    st.integers(0, 2**31),
+    st.floats(0.0, 0.5),
+)
+def test_the_compiled_scan_statistics_equal_the_array_formulation(x, y, heading, noise, seed, drop):
+    ranges = scan(x, y, heading, 6.0, 4.0, noise, seed)
+    # Beams without a return and a chair leg or two break the runs in places.
+    rng = np.random.default_rng(seed + 1)
+    ranges = np.where(rng.random(len(ranges)) < drop, MAX_RANGE, ranges)
+    ranges = np.where(rng.random(len(ranges)) < drop / 4, ranges * 0.6, ranges)
+    seen = wall_direction(ANGLES, ranges, MAX_RANGE, heading, noise)
+    want = _numpy_direction(ANGLES, ranges, MAX_RANGE, heading, noise)
+    if want is None:
+        assert seen is None
+    else:
+        assert seen is not None
+        assert seen.runs == want[2]
+        assert seen.offset == pytest.approx(want[0], abs=1e-9)
+        assert seen.variance == pytest.approx(want[1], rel=1e-9)

@@ -19,9 +19,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
-
-from wrra.angles import wrap_angle
 
 __all__ = ["WallDirection", "fold", "wall_direction"]
 
@@ -80,41 +79,85 @@ def wall_direction(
         The direction, or ``None`` when the scan holds fewer than
         :data:`MIN_RUNS` straight runs.
     """
-    n = len(ranges)
-    if n <= SPAN:
+    a = np.asarray(angles, dtype=np.float64)
+    r = np.asarray(ranges, dtype=np.float64)
+    if len(r) <= SPAN:
         return None
-    a = np.asarray(angles, dtype=float) + heading
-    r = np.asarray(ranges, dtype=float)
-    hit = (r < 0.98 * max_range) & (r > 0.05)
-    px, py = r * np.cos(a), r * np.sin(a)
-    i = np.arange(n - SPAN)
-    j = i + SPAN
-    dx, dy = px[j] - px[i], py[j] - py[i]
-    chord = np.hypot(dx, dy)
-    ok = hit[i] & hit[j] & (chord >= MIN_CHORD_M)
-    # Every hit between the ends lies on the chord: a corner or a gap puts one off.
+    direction, variance, runs = _direction(a, r, float(max_range), float(heading), float(noise_m))
+    if runs == 0:
+        return None
+    return WallDirection(fold(direction), variance, runs)
+
+
+# A scan is folded at every laser frame of a noisy run, and in numpy its few dozen
+# beams cost more in array calls than in arithmetic: the loops below are compiled
+# once with numba (and cached beside this module), as the ray casts are.
+
+
+@numba.njit(cache=True, nogil=True)
+def _direction(
+    angles: np.ndarray, ranges: np.ndarray, max_range: float, heading: float, noise_m: float
+) -> tuple[float, float, int]:
+    """The unfolded direction of a scan's straight runs, its variance and how many
+    runs it rests on; 0 runs where :func:`wall_direction` returns ``None``."""
+    n = ranges.shape[0]
+    px, py = np.empty(n), np.empty(n)
+    hit = np.empty(n, dtype=np.bool_)
+    for k in range(n):
+        a = angles[k] + heading
+        px[k], py[k] = ranges[k] * math.cos(a), ranges[k] * math.sin(a)
+        hit[k] = 0.05 < ranges[k] < 0.98 * max_range
+    # A run is a chord whose hits between lie on it: a corner or a gap puts one off.
     tol = 3.0 * noise_m + STRAIGHT_M
-    for k in range(1, SPAN):
-        m = i + k
-        off = np.abs(dx * (py[m] - py[i]) - dy * (px[m] - px[i])) / np.maximum(chord, 1e-9)
-        ok &= hit[m] & (off <= tol)
-    if ok.sum() < MIN_RUNS:
-        return None
-    phi = np.arctan2(dy[ok], dx[ok])
-    length = chord[ok]
+    phi, length = np.empty(n), np.empty(n)
+    m = 0
+    for i in range(n - SPAN):
+        j = i + SPAN
+        if not (hit[i] and hit[j]):
+            continue
+        dx, dy = px[j] - px[i], py[j] - py[i]
+        chord = math.hypot(dx, dy)
+        if chord < MIN_CHORD_M:
+            continue
+        straight = True
+        for k in range(i + 1, j):
+            off = abs(dx * (py[k] - py[i]) - dy * (px[k] - px[i])) / max(chord, 1e-9)
+            if not hit[k] or off > tol:
+                straight = False
+                break
+        if straight:
+            phi[m], length[m] = math.atan2(dy, dx), chord
+            m += 1
+    if m < MIN_RUNS:
+        return 0.0, 0.0, 0
     # Circular mean of 4 * phi, weighted by length, then the runs near it.
-    mean = math.atan2(
-        float(np.sum(length * np.sin(4 * phi))), float(np.sum(length * np.cos(4 * phi)))
-    )
-    dev = wrap_angle(4 * phi - mean) / 4
-    near = np.abs(dev) <= INLIER_RAD
-    if near.sum() < MIN_RUNS:
-        return None
-    w = length[near] ** 2
-    shift = float(np.sum(w * dev[near]) / np.sum(w))
-    # One run's spread: its two ends' noise across its length, at least the floor.
+    s = c = 0.0
+    for k in range(m):
+        s += length[k] * math.sin(4.0 * phi[k])
+        c += length[k] * math.cos(4.0 * phi[k])
+    mean = math.atan2(s, c)
+    dev = np.empty(m)
+    near = 0
+    w_sum = w_dev = inv_var = 0.0
+    for k in range(m):
+        d = ((4.0 * phi[k] - mean + math.pi) % (2.0 * math.pi) - math.pi) / 4.0
+        if abs(d) <= INLIER_RAD:
+            w = length[k] ** 2
+            dev[near] = d
+            length[near] = length[k]
+            near += 1
+            w_sum += w
+            w_dev += w * d
+            # One run's spread: its two ends' noise across its length, at least the
+            # floor.
+            inv_var += 1.0 / (2.0 * noise_m**2 / w + RUN_FLOOR_RAD**2)
+    if near < MIN_RUNS:
+        return 0.0, 0.0, 0
+    shift = w_dev / w_sum
+    spread = 0.0
+    for k in range(near):
+        spread += length[k] ** 2 * (dev[k] - shift) ** 2
     # Neighbouring runs share hits, so count half of them as independent.
-    run_var = 2.0 * noise_m**2 / length[near] ** 2 + RUN_FLOOR_RAD**2
-    model = 1.0 / float(np.sum(1.0 / run_var)) * 2.0
-    spread = float(np.sum(w * (dev[near] - shift) ** 2) / np.sum(w)) / (near.sum() / 2.0)
-    return WallDirection(fold(mean / 4 + shift), max(model, spread), int(near.sum()))
+    spread = spread / w_sum / (near / 2.0)
+    model = 2.0 / inv_var
+    return mean / 4.0 + shift, max(model, spread), near
