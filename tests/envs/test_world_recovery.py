@@ -317,3 +317,34 @@ def test_when_the_spots_that_blocked_close_every_way_they_are_forgotten():
         forgot = forgot or "forget_blocked" in robot.last_motion.recoveries
         assert robot.last_motion.routes, failures
     assert forgot and "no_route" not in failures
+
+
+class _JumpsAtTheDoor:
+    """The odometer, until the robot drives past x = 3.3: from then on 0.25 m ahead
+    and 0.08 m to the left of it, as after a correction at a door's marker."""
+
+    def __init__(self, world: World) -> None:
+        self.world, self.jumped = world, False
+
+    def __call__(self) -> Pose:
+        p = self.world.odometer
+        self.jumped = self.jumped or p.x > 3.3
+        dx, dy = (0.25, 0.08) if self.jumped else (0.0, 0.0)
+        return Pose(p.x + dx, p.y + dy, p.theta)
+
+
+def test_a_pass_that_backs_out_of_the_gap_crossed_nothing():
+    # The narrowest door: with the estimate 8 cm aside the disc catches a jamb,
+    # its estimate already past the wall line, and backs off into the room it left.
+    layout = two_doors(start=(2.0, 1.0, 0.0))
+    d1 = dataclasses.replace(layout.doors[0], width=MIN_DOOR_WIDTH)
+    world = World(dataclasses.replace(layout, doors=(d1, layout.doors[1])))
+    robot = Controller(world, pose=_JumpsAtTheDoor(world))
+    assert robot.go_to_door("d1").succeeded
+    before = robot.place
+    result = robot.pass_door("d1")
+    assert not result.succeeded
+    assert "back_off" in robot.last_motion.recoveries
+    assert world.current_room() == "a"
+    assert result.crossed_door is None
+    assert robot.place is before

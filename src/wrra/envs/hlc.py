@@ -347,6 +347,8 @@ class Controller:
             def side() -> float:
                 return (m.pose.x - cx) * nx + (m.pose.y - cy) * ny
 
+            barred = self._barred
+
             def watch() -> None:
                 if m.crossed is None and side() < 0.0:
                     m.cross(door_id, new_place)
@@ -355,6 +357,12 @@ class Controller:
                     self._barred = {}
                     self._door_widths.update(m.door_widths)
                     self._bar(new_place, door_id, (cx, cy), (nx, ny))
+                elif m.crossed == door_id and side() > 0.0:
+                    # Backed out of the gap (a jamb stopped the disc): the robot is
+                    # where it started, and a pass that ends here crossed nothing.
+                    m.uncross(place)
+                    self.place = place
+                    self._barred = barred
 
             def shallower() -> bool:
                 return 0.5 * self._door_ahead(new_place, door_id, (cx, cy), (nx, ny)) < (

@@ -157,6 +157,14 @@ class Motion:
         self.crossed = door_id
         self.place = place
 
+    def uncross(self, place: LocalMap) -> None:
+        """The robot came back through the door it had passed, into ``place`` (the
+        place it left): as if it had never crossed."""
+        self.seen = {**self.seen_before, **self.seen}
+        self.seen_before = {}
+        self.crossed = None
+        self.place = place
+
 
 def turn(m: Motion, angle: float, stop: Stop = None) -> bool:
     """Turn in place by ``angle`` radians; True when ``stop()`` fired after a frame."""
