@@ -1,9 +1,11 @@
-"""A door stays seen now through frames that miss its marker, while it is in view."""
+"""A door stays seen now through frames that miss its marker, while it is in view; a
+door seen from inside another door's gap is given to no place."""
 
 from __future__ import annotations
 
 import math
 
+import pytest
 from perception_stubs import TableKB, obj
 
 from wrra.perception import SituationInference
@@ -15,7 +17,7 @@ from wrra.perception.detections import (
     Pose,
     SensorFrame,
 )
-from wrra.perception.situation_inference import DOOR_TRACK_FRAMES
+from wrra.perception.situation_inference import DOOR_TRACK_FRAMES, GAP_ZONE_M
 from wrra.relational.logic import Atom
 
 SOFA = obj("sofa1", "Sofa")
@@ -91,3 +93,55 @@ def test_the_track_ends_after_its_frames_and_with_the_behavior() -> None:
     # The next behavior's frames never detect it: what it shows is judged on them.
     situation = run(inference, [START], [False])
     assert Atom("seeNoDoors") in situation.atoms
+
+
+# Door d1, 0.6 m wide, in the wall x = 2 ahead of the start; its marker faces back
+# into the robot's room (-x).
+GAP_D1 = (2.0, 0.0)
+
+
+def d1_gap_from(pose: Pose) -> DoorDetection:
+    dx, dy = GAP_D1[0] - pose.x, GAP_D1[1] - pose.y
+    facing = math.pi - pose.theta
+    return DoorDetection("d1", math.atan2(dy, dx) - pose.theta, math.hypot(dx, dy), facing, 0.6)
+
+
+def d9_from(pose: Pose) -> DoorDetection:
+    """A door of the room beyond d1, at (3, 1.5)."""
+    dx, dy = 3.0 - pose.x, 1.5 - pose.y
+    return DoorDetection("d9", math.atan2(dy, dx) - pose.theta, math.hypot(dx, dy), None, 0.8)
+
+
+def doors_known_after_seeing_d9_from(x: float, y: float) -> frozenset[str]:
+    inference = SituationInference(TableKB(), "Kitchen")
+    frame = SensorFrame(START, (SOFA,), (d1_gap_from(START),))
+    inference.reset(Percept((SOFA,), frame.doors, START), [frame])
+    pose = Pose(x, y, 0.0)
+    frames = [SensorFrame(pose, (SOFA,), (d1_gap_from(pose), d9_from(pose)))]
+    result = BehaviorResult(
+        Outcome.TIMED_OUT,
+        ticks=300,
+        seconds=1.0,
+        path_length=x,
+        failure="timeout",
+        objects_seen=(SOFA,),
+        percept=Percept((SOFA,), frames[-1].doors, pose),
+    )
+    inference.update(Atom("goToNextPlace", ("p2",)), result, frames)
+    return inference.known_doors()
+
+
+@pytest.mark.parametrize(
+    ("x", "y"),
+    [(2.0 - 0.5 * GAP_ZONE_M, 0.0), (2.0 - 0.9 * GAP_ZONE_M, 0.25), (2.0 + 0.5 * GAP_ZONE_M, -0.2)],
+)
+def test_a_door_seen_from_inside_the_gap_of_a_door_of_this_place_is_not_this_places(x, y):
+    # The cameras show the doors of the room the robot's centre is in, and with the
+    # estimate in d1's gap that may be the room beyond: d9 is not taken for this
+    # room's, while d1, whose gap it is, still is.
+    assert doors_known_after_seeing_d9_from(x, y) == {"d1"}
+
+
+@pytest.mark.parametrize(("x", "y"), [(1.0, 0.0), (2.0 - 1.1 * GAP_ZONE_M, 0.0), (1.8, 0.6)])
+def test_a_door_seen_from_outside_every_gap_is_this_places(x, y):
+    assert doors_known_after_seeing_d9_from(x, y) == {"d1", "d9"}

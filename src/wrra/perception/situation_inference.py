@@ -111,6 +111,7 @@ __all__ = [
     "CROSSING_ZONE_M",
     "DOOR_TRACK_FRAMES",
     "FACE_SIDE_M",
+    "GAP_ZONE_M",
     "REIDENTIFY_INSIDE_M",
     "TRACK_SLACK",
     "SituationInference",
@@ -136,6 +137,12 @@ FACE_SIDE_M = 0.3
 #: (metres) of its wall line identify no place (the estimate may be on the wrong
 #: side of it).
 CROSSING_ZONE_M = 0.5
+#: The cameras show the doors of the room the robot's centre is in. With the pose
+#: estimate this close (metres) to a door's wall line, inside its gap, that may be
+#: the room on either side: the other doors seen from there are given to no place.
+GAP_ZONE_M = 0.25
+#: The half width (metres) of a door's gap whose marker did not encode its width.
+_DEFAULT_HALF_GAP_M = 0.5
 #: Sightings of an object from a place are kept from origins at least this far apart
 #: (metres), at most :data:`SIGHTINGS_KEPT` of them: one sighting from the doorway, where
 #: a noisy estimate of another door's wall line can put the robot on its far side, must
@@ -388,9 +395,10 @@ class SituationInference:
             # estimate is in may lag (or lead) the truth: the faces seen from there
             # do not identify a place.
             settled = crossed is None or self._off_line(crossed, pose) >= CROSSING_ZONE_M
-            if frame.doors is not None:
-                self._door_track.append((pose, frame.doors))
-            for door in frame.doors or ():
+            doors = self._outside_gaps(place, pose, frame.doors)
+            if doors is not None:
+                self._door_track.append((pose, doors))
+            for door in doors or ():
                 m.see_door(place, door.door_id)
                 if settled and door.facing is not None:
                     # The face of a marker points into the place it is seen from, so
@@ -589,6 +597,31 @@ class SituationInference:
         offset = self._line_offset(door, p)
         return math.inf if offset is None else abs(offset)
 
+    def _outside_gaps(
+        self, place: str, p: Pose, doors: tuple[DoorDetection, ...] | None
+    ) -> tuple[DoorDetection, ...] | None:
+        """``doors`` that name a door of ``place`` seen from pose ``p``: all of them,
+        but with ``p`` in the gap of one of its doors only that door."""
+        if not doors:
+            return doors
+        gap = self._gap_of(place, p)
+        return doors if gap is None else tuple(d for d in doors if d.door_id == gap)
+
+    def _gap_of(self, place: str, p: Pose) -> str | None:
+        """The door of ``place`` in whose gap pose ``p`` lies (within
+        :data:`GAP_ZONE_M` of its wall line, between its jambs), else ``None``."""
+        for door in sorted(self._require_map().doors_of(place)):
+            mark = self.estimator.landmark(door)
+            if mark is None or not mark.normals:
+                continue
+            n = mark.normals[0]
+            dx, dy = p.x - mark.position[0], p.y - mark.position[1]
+            half = _DEFAULT_HALF_GAP_M if mark.width is None else mark.width / 2.0
+            c, s = math.cos(n), math.sin(n)
+            if abs(dx * c + dy * s) < GAP_ZONE_M and abs(dy * c - dx * s) < half:
+                return door
+        return None
+
     def _door_side(self, door: str, p: Pose) -> bool | None:
         """Which side of ``door``'s wall line pose ``p`` is on (``None``: unknown)."""
         offset = self._line_offset(door, p)
@@ -691,7 +724,8 @@ class SituationInference:
     def _perceive(self, percept: Percept) -> Situation:
         m = self._require_map()
         place = self._place
-        doors_seen = tuple(sorted(set(percept.door_ids) | self._tracked_doors()))
+        in_view = self._outside_gaps(place, self.estimator.pose, percept.doors)
+        doors_seen = tuple(sorted({d.door_id for d in in_view or ()} | self._tracked_doors()))
         for door in doors_seen:
             m.see_door(place, door)
         self._doors_seen = doors_seen
