@@ -17,6 +17,7 @@ from wrra.perception.detections import (
     Pose,
     SensorFrame,
 )
+from wrra.perception.pose_estimate import PoseEstimator
 from wrra.perception.situation_inference import DOOR_TRACK_FRAMES, GAP_ZONE_M
 from wrra.relational.logic import Atom
 
@@ -112,8 +113,13 @@ def d9_from(pose: Pose) -> DoorDetection:
     return DoorDetection("d9", math.atan2(dy, dx) - pose.theta, math.hypot(dx, dy), None, 0.8)
 
 
-def doors_known_after_seeing_d9_from(x: float, y: float) -> frozenset[str]:
-    inference = SituationInference(TableKB(), "Kitchen")
+def doors_known_after_seeing_d9_from(
+    x: float, y: float, crossed: str | None = None, noise: float = 0.0
+):
+    """The current place's doors after a pass that ends at ``(x, y)``, where the
+    door camera shows d1 and d9 (``crossed``: the crossing the pass reports)."""
+    estimator = PoseEstimator(odometer_noise_m=noise, range_noise_m=noise)
+    inference = SituationInference(TableKB(), "Kitchen", pose_estimator=estimator)
     frame = SensorFrame(START, (SOFA,), (d1_gap_from(START),))
     inference.reset(Percept((SOFA,), frame.doors, START), [frame])
     pose = Pose(x, y, 0.0)
@@ -126,22 +132,36 @@ def doors_known_after_seeing_d9_from(x: float, y: float) -> frozenset[str]:
         failure="timeout",
         objects_seen=(SOFA,),
         percept=Percept((SOFA,), frames[-1].doors, pose),
+        crossed_door=crossed,
     )
     inference.update(Atom("goToNextPlace", ("p2",)), result, frames)
     return inference.known_doors()
 
 
 @pytest.mark.parametrize(
-    ("x", "y"),
-    [(2.0 - 0.5 * GAP_ZONE_M, 0.0), (2.0 - 0.9 * GAP_ZONE_M, 0.25), (2.0 + 0.5 * GAP_ZONE_M, -0.2)],
+    ("x", "y"), [(2.0 + 0.5 * GAP_ZONE_M, 0.0), (2.0 + 0.9 * GAP_ZONE_M, 0.25)]
 )
-def test_a_door_seen_from_inside_the_gap_of_a_door_of_this_place_is_not_this_places(x, y):
-    # The cameras show the doors of the room the robot's centre is in, and with the
-    # estimate in d1's gap that may be the room beyond: d9 is not taken for this
-    # room's, while d1, whose gap it is, still is.
+def test_a_door_seen_across_the_line_of_a_door_not_crossed_is_not_this_places(x, y):
+    # The cameras show the doors of the room the robot's centre is in: with the
+    # estimate past d1's wall line, in its gap, and no crossing counted (the pass
+    # backed out), that may be the room beyond. d9 is not taken for this room's,
+    # while d1, whose gap it is, still is.
     assert doors_known_after_seeing_d9_from(x, y) == {"d1"}
 
 
-@pytest.mark.parametrize(("x", "y"), [(1.0, 0.0), (2.0 - 1.1 * GAP_ZONE_M, 0.0), (1.8, 0.6)])
-def test_a_door_seen_from_outside_every_gap_is_this_places(x, y):
+@pytest.mark.parametrize(
+    ("x", "y"), [(1.0, 0.0), (1.9, 0.0), (2.0 + 1.1 * GAP_ZONE_M, 0.0), (2.1, 0.6)]
+)
+def test_a_door_seen_on_this_side_or_outside_the_gap_is_this_places(x, y):
     assert doors_known_after_seeing_d9_from(x, y) == {"d1", "d9"}
+
+
+def test_a_door_seen_past_the_line_of_the_door_crossed_is_the_next_places():
+    assert "d9" in doors_known_after_seeing_d9_from(2.1, 0.0, crossed="d1")
+
+
+def test_a_door_seen_near_the_line_of_a_door_not_crossed_is_this_places_only_when_sure():
+    # Odometry and markers noisy by 5 cm: an estimate 5 cm short of d1's line may be
+    # past it. One a metre short is not.
+    assert doors_known_after_seeing_d9_from(1.95, 0.0, noise=0.05) == {"d1"}
+    assert doors_known_after_seeing_d9_from(1.0, 0.0, noise=0.05) == {"d1", "d9"}

@@ -138,8 +138,12 @@ FACE_SIDE_M = 0.3
 #: side of it).
 CROSSING_ZONE_M = 0.5
 #: The cameras show the doors of the room the robot's centre is in. With the pose
-#: estimate this close (metres) to a door's wall line, inside its gap, that may be
-#: the room on either side: the other doors seen from there are given to no place.
+#: estimate inside the gap of a door of the place the behavior started in, and no
+#: crossing counted, that may be the room beyond when the estimate lies across the
+#: door's wall line from where the behavior started (up to this far past it, metres:
+#: a pass that backed out), or on this side closer to the line than three standard
+#: deviations of the estimate relative to the door's marker. The other doors seen
+#: from there are given to no place.
 GAP_ZONE_M = 0.25
 #: The half width (metres) of a door's gap whose marker did not encode its width.
 _DEFAULT_HALF_GAP_M = 0.5
@@ -266,6 +270,8 @@ class SituationInference:
         self._waiting: dict[str, list[tuple[ObjectDetection, Pose, str]]] = {}
         self._behaviors = 0
         self._start_pose = Pose(0.0, 0.0, 0.0)  # the estimate when the last fold ended
+        # The place and the estimate the last fold started with.
+        self._fold_place, self._fold_pose = "", self._start_pose
         # (place, door) -> map direction of the door marker's face seen from the place
         self._faces: dict[tuple[str, str], float] = {}
         # Places holding an object seen again, from inside, in the current place.
@@ -297,7 +303,9 @@ class SituationInference:
         self._behaviors = 0
         self._faces = {}
         self._seen_elsewhere = set()
-        self.estimator.reset(frames[0].origin if frames[0].origin is not None else percept.pose)
+        self._start_pose = self.estimator.reset(
+            frames[0].origin if frames[0].origin is not None else percept.pose
+        )
         self._place = self._map.new_place()
         self._map.enter(self._place)
         self._fold(frames, crossed=None)
@@ -374,6 +382,7 @@ class SituationInference:
         pending = crossed
         # Which side of the crossed door the robot started the behavior on.
         side = self._door_side(crossed, self._start_pose) if crossed is not None else None
+        self._fold_place, self._fold_pose = self._place, self._start_pose
         sightings: list[tuple[ObjectDetection, Pose, str]] = []
         self._door_track.clear()  # what is in view now is judged from this behavior's frames
         for frame in frames:
@@ -601,24 +610,31 @@ class SituationInference:
         self, place: str, p: Pose, doors: tuple[DoorDetection, ...] | None
     ) -> tuple[DoorDetection, ...] | None:
         """``doors`` that name a door of ``place`` seen from pose ``p``: all of them,
-        but with ``p`` in the gap of one of its doors only that door."""
-        if not doors:
+        but with ``p`` in the uncertain zone of one of its doors' gaps (see
+        :data:`GAP_ZONE_M`), only that door."""
+        if not doors or place != self._fold_place:
             return doors
-        gap = self._gap_of(place, p)
+        gap = self._gap_near(place, p)
         return doors if gap is None else tuple(d for d in doors if d.door_id == gap)
 
-    def _gap_of(self, place: str, p: Pose) -> str | None:
-        """The door of ``place`` in whose gap pose ``p`` lies (within
-        :data:`GAP_ZONE_M` of its wall line, between its jambs), else ``None``."""
+    def _gap_near(self, place: str, p: Pose) -> str | None:
+        """The door of ``place`` in whose gap pose ``p`` lies, across its wall line
+        from the pose the fold started at or near it, else ``None``."""
+        start, est = self._fold_pose, self.estimator
         for door in sorted(self._require_map().doors_of(place)):
-            mark = self.estimator.landmark(door)
+            mark = est.landmark(door)
             if mark is None or not mark.normals:
                 continue
-            n = mark.normals[0]
-            dx, dy = p.x - mark.position[0], p.y - mark.position[1]
+            c, s = math.cos(mark.normals[0]), math.sin(mark.normals[0])
+            x0, y0 = mark.position
+            offset = (p.x - x0) * c + (p.y - y0) * s
+            lateral = (p.y - y0) * c - (p.x - x0) * s
             half = _DEFAULT_HALF_GAP_M if mark.width is None else mark.width / 2.0
-            c, s = math.cos(n), math.sin(n)
-            if abs(dx * c + dy * s) < GAP_ZONE_M and abs(dy * c - dx * s) < half:
+            if abs(offset) >= GAP_ZONE_M or abs(lateral) >= half:
+                continue
+            if (offset > 0) != ((start.x - x0) * c + (start.y - y0) * s > 0):
+                return door
+            if offset * offset < 9.0 * (est.variance[0] + mark.variance):
                 return door
         return None
 
