@@ -140,10 +140,10 @@ CROSSING_ZONE_M = 0.5
 #: The cameras show the doors of the room the robot's centre is in. With the pose
 #: estimate inside the gap of a door of the place the behavior started in, and no
 #: crossing counted, that may be the room beyond when the estimate lies across the
-#: door's wall line from where the behavior started (up to this far past it, metres:
-#: a pass that backed out), or on this side closer to the line than three standard
-#: deviations of the estimate relative to the door's marker. The other doors seen
-#: from there are given to no place.
+#: door's wall line from where the behavior started (a pass that backed out), or on
+#: this side closer to the line than three standard deviations of the estimate
+#: relative to the door's marker; either way at most this far (metres) from the line.
+#: The other doors seen from there are given to no place.
 GAP_ZONE_M = 0.25
 #: The half width (metres) of a door's gap whose marker did not encode its width.
 _DEFAULT_HALF_GAP_M = 0.5
