@@ -348,3 +348,20 @@ def test_a_pass_that_backs_out_of_the_gap_crossed_nothing():
     assert world.current_room() == "a"
     assert result.crossed_door is None
     assert robot.place is before
+
+
+def test_the_doors_are_barred_again_after_the_blocked_spots_are_forgotten():
+    # Forgetting the blocked spots clears every sensed obstacle, the door bars
+    # among them: the plan that follows must draw them again, or it may leave the
+    # place through a door's gap.
+    world = World(two_doors(start=(2.0, 2.0, 0.0)), STUCK)
+    robot = Controller(world)
+    for _ in range(8):
+        robot.go_to_door("d1")
+        if "forget_blocked" in robot.last_motion.recoveries:
+            break
+    assert "forget_blocked" in robot.last_motion.recoveries
+    pts = robot.place.points
+    # d1's gap, at x = 4 between y = 0.55 and 1.45, closed by its bar.
+    in_gap = (np.abs(pts[:, 0] - 4.0) < 0.05) & (np.abs(pts[:, 1] - 1.0) < 0.3)
+    assert in_gap.sum() >= 5

@@ -538,24 +538,26 @@ class Controller:
         """move_base's clear-costmap recovery before giving up on a route: forget
         the obstacles sensed from earlier (drifted) poses, turn once around so the
         laser maps the place again from this pose, and plan again."""
-        m.recoveries.append(_CLEAR_COSTMAP)
-        m.place.clear_obstacles()
-        self._barred = {}  # the bars went with the obstacles; the next plan redraws them
-        m.recoveries.append("rotate")
-        full_turn(m)
-        m.recoveries.append("replan")
-        route = self._plan(m, goal)
+        route = self._forget_and_replan(m, goal, _CLEAR_COSTMAP, m.place.clear_obstacles)
         if route is None and m.place.blocked:
             # The spots where earlier drives stalled close every way: they are hints
             # that a way was blocked from where the robot stood then, not walls, and
             # with none left the robot tries again rather than give up the place.
-            m.recoveries.append("forget_blocked")
-            m.place.forget_blocked()
-            m.recoveries.append("rotate")
-            full_turn(m)
-            m.recoveries.append("replan")
-            route = self._plan(m, goal)
+            route = self._forget_and_replan(m, goal, "forget_blocked", m.place.forget_blocked)
         return route
+
+    def _forget_and_replan(
+        self, m: Motion, goal: Point, step: str, forget: Callable[[], None]
+    ) -> tuple[Point, ...] | None:
+        """Recovery ``step``: ``forget`` what the map sensed, turn once around so the
+        laser maps the place from this pose, and plan again."""
+        m.recoveries.append(step)
+        forget()
+        self._barred = {}  # the bars went with the obstacles; the next plan redraws them
+        m.recoveries.append("rotate")
+        full_turn(m)
+        m.recoveries.append("replan")
+        return self._plan(m, goal)
 
     def _keep_in_view(self, m: Motion, known: frozenset[str]) -> None:
         """After a search stopped on a new door: face it if braking from the turn
