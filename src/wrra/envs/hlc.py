@@ -568,10 +568,10 @@ class Controller:
         if not new:
             return
         p = m.pose
-        did, est = min(new, key=lambda d: _off_heading(p, (d[1].x, d[1].y)))
+        off, did, est = min((_off_heading(p, (e.x, e.y)), d, e) for d, e in new)
         edge = 0.5 * robot.config.door_camera_fov_rad - _VIEW_MARGIN_RAD
         try:
-            if _off_heading(p, (est.x, est.y)) > edge:
+            if off > edge:
                 turn_to(m, math.atan2(est.y - p.y, est.x - p.x))
                 brake(m)
         except Timeout:

@@ -620,19 +620,18 @@ class SituationInference:
     def _gap_near(self, place: str, p: Pose) -> str | None:
         """The door of ``place`` in whose gap pose ``p`` lies, across its wall line
         from the pose the fold started at or near it, else ``None``."""
-        start, est = self._fold_pose, self.estimator
+        est = self.estimator
         for door in sorted(self._require_map().doors_of(place)):
+            offset = self._line_offset(door, p)
             mark = est.landmark(door)
-            if mark is None or not mark.normals:
+            if offset is None or mark is None or abs(offset) >= GAP_ZONE_M:
                 continue
-            c, s = math.cos(mark.normals[0]), math.sin(mark.normals[0])
-            x0, y0 = mark.position
-            offset = (p.x - x0) * c + (p.y - y0) * s
-            lateral = (p.y - y0) * c - (p.x - x0) * s
+            n, (x0, y0) = mark.normals[0], mark.position
+            lateral = (p.y - y0) * math.cos(n) - (p.x - x0) * math.sin(n)
             half = _DEFAULT_HALF_GAP_M if mark.width is None else mark.width / 2.0
-            if abs(offset) >= GAP_ZONE_M or abs(lateral) >= half:
+            if abs(lateral) >= half:
                 continue
-            if (offset > 0) != ((start.x - x0) * c + (start.y - y0) * s > 0):
+            if (offset > 0) != self._door_side(door, self._fold_pose):
                 return door
             if offset * offset < 9.0 * (est.variance[0] + mark.variance):
                 return door

@@ -140,6 +140,7 @@ def _direction(
     near = 0
     w_sum = w_dev = inv_var = 0.0
     for k in range(m):
+        # wrap_angle written out: the compiled loop cannot call the Python helper.
         d = ((4.0 * phi[k] - mean + math.pi) % (2.0 * math.pi) - math.pi) / 4.0
         if abs(d) <= INLIER_RAD:
             w = length[k] ** 2
