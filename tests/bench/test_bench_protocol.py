@@ -7,6 +7,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
+from _rows import run
 
 from wrra.bench import protocol as protocol_module
 from wrra.bench.files import read_results_json, read_rows
@@ -16,14 +17,15 @@ from wrra.bench.protocol import (
     SB3_METHODS,
     SB3_TRANSFER_METHODS,
     SB3_ZERO_SHOT_METHODS,
+    SOURCE_OF,
     ZERO_SHOT_OF,
     RunTask,
     TransferProtocol,
     make_rounds,
     run_task,
 )
-from wrra.bench.runner import run_tasks
-from wrra.bench.transfer import _skip, run_inputs, run_transfer_benchmark
+from wrra.bench.runner import TaskResult, run_tasks
+from wrra.bench.transfer import _Schedule, run_inputs, run_transfer_benchmark
 from wrra.envs.config import WorldConfig
 from wrra.envs.house_env import HouseEnv
 from wrra.errors import ConfigError
@@ -308,18 +310,23 @@ def test_the_world_preset_reaches_every_env_of_a_run(tmp_path: Path, monkeypatch
 
 def test_target_runs_of_a_failed_source_are_reported_not_run(tmp_path: Path):
     protocol = TransferProtocol(**{**TINY, "seeds": 2})
-    tasks = make_rounds(protocol, tmp_path, 1, source_steps={0: 5})
-    ok = {m: {0} for m in BASELINE_OF}
-    runnable, skipped = _skip(tasks, ok)
-    assert {(t.method, t.seed) for t in runnable if t.phase == "target"} == {
+    schedule = _Schedule(protocol, tmp_path / "policies", tmp_path, False, None)
+    ok_source, failed_source = make_rounds(protocol, tmp_path / "policies", 0)[:2]
+    rows = tuple(run("two-level-transfer", 0, [True, False], [2, 3], phase="source"))
+    released = schedule.follow_up(TaskResult(ok_source, rows))
+    assert {(t.method, t.phase, t.budget) for t in released if t.phase == "source"} == {
+        (m, "source", 5) for m in SB3_TRANSFER_METHODS
+    }
+    assert {(t.method, t.seed) for t in released if t.phase == "target"} == {
         ("two-level-transfer", 0),
         ("two-level-zero-shot", 0),
     }
-    assert {(r.task.method, r.task.seed) for r in skipped} == {
-        ("two-level-transfer", 1),
-        ("two-level-zero-shot", 1),
-    }
-    assert {r.error for r in skipped} == {"SourceFailed: no source run for seed 1"}
+    assert schedule.skipped == []
+    assert schedule.follow_up(TaskResult(failed_source, (), "RuntimeError: boom")) == []
+    # Every target run that waited on seed 1's source, through its SB3 source runs too.
+    waiting = {m for m in protocol.methods if m in SOURCE_OF}
+    assert {(r.task.method, r.task.seed) for r in schedule.skipped} == {(m, 1) for m in waiting}
+    assert {r.error for r in schedule.skipped} == {"SourceFailed: no source run for seed 1"}
 
 
 @pytest.mark.parametrize("method", ["paper-policy", "random", "oracle"])

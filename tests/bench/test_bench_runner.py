@@ -60,6 +60,69 @@ def test_a_task_that_always_kills_its_worker_fails_after_the_retries():
     assert results[1].attempts == 2
 
 
+def release_after_first(result):
+    """Seed 0's run releases two runs; seed 10's a third; the others release none."""
+    seed = result.task.seed
+    return {0: [Spec("after", 10), Spec("after", 11)], 10: [Spec("after", 12)]}.get(seed, [])
+
+
+@pytest.mark.parametrize("backend", ["serial", "processes", "ray"])
+def test_released_runs_go_ahead_of_the_queue_and_their_results_follow(backend, monkeypatch):
+    if backend == "ray":
+        pytest.importorskip("ray")
+        monkeypatch.delenv("RAY_ADDRESS", raising=False)
+    tasks = [Spec("m", 0), Spec("m", 1), Spec("m", 2)]
+    seen = []
+    results = run_tasks(
+        make_rows,
+        tasks,
+        jobs=1,
+        backend=backend,
+        progress=False,
+        on_result=seen.append,
+        follow_up=release_after_first,
+    )
+    released = [Spec("after", 10), Spec("after", 11), Spec("after", 12)]
+    assert [r.task for r in results] == tasks + released
+    assert [list(r.rows) for r in results] == expected(tasks + released)
+    if backend != "ray":  # Ray schedules what it is given in its own order
+        assert [r.task.seed for r in seen] == [0, 10, 12, 11, 1, 2]
+
+
+def test_a_released_run_whose_worker_dies_is_retried(tmp_path):
+    marker = str(tmp_path / "died")
+    doomed = Spec("after", 10, die_once=marker)
+    results = run_tasks(
+        make_rows,
+        [Spec("m", 0), Spec("m", 1)],
+        jobs=2,
+        backend="processes",
+        progress=False,
+        follow_up=lambda r: [doomed] if r.task.seed == 0 else [],
+    )
+    assert (tmp_path / "died").exists()
+    assert [r.task for r in results] == [Spec("m", 0), Spec("m", 1), doomed]
+    assert all(r.ok for r in results) and results[2].attempts == 2
+
+
+@pytest.mark.parametrize("backend", ["processes", "ray"])
+def test_a_released_run_that_cannot_be_sent_is_its_own_error(backend, monkeypatch):
+    if backend == "ray":
+        pytest.importorskip("ray")
+        monkeypatch.delenv("RAY_ADDRESS", raising=False)
+    lock = threading.Lock()
+    results = run_tasks(
+        make_rows,
+        [Spec("m", 0)],
+        jobs=1,
+        backend=backend,
+        progress=False,
+        follow_up=lambda r: [lock] if r.task == Spec("m", 0) else [],
+    )
+    assert results[0].ok and results[1].task is lock
+    assert "cannot be sent to a worker" in results[1].error
+
+
 @pytest.mark.parametrize("backend", ["serial", "processes"])
 def test_a_failing_task_is_reported_while_the_others_finish(backend):
     tasks = [Spec("m", 0), Spec("m", 1, fail=True), Spec("m", 2)]

@@ -16,11 +16,13 @@ Every source and target house runs under one sensor-noise preset (``world_preset
 ``"realistic"`` in the full benchmark, ``"ideal"`` in :meth:`TransferProtocol.quick`
 (see :data:`QUICK`).
 
-Runs are independent tasks (:class:`RunTask`) in three rounds, since later tasks need
-earlier outputs (:func:`make_rounds`): the two-level source runs and every run that
-needs no source; then the SB3 source runs (their budget is the two-level source's)
-and the target runs of two-level transfer and its zero-shot policy; then the SB3
-transfer and zero-shot agents' target runs.
+Runs are independent tasks (:class:`RunTask`), except that some need a source run's
+output. The two-level source runs and every run that needs no source can start at
+once (round 0 of :func:`make_rounds`); a seed's two-level source run releases that
+seed's SB3 source runs (their budget is its behavior steps) and the target runs of
+two-level transfer and its zero-shot policy; an SB3 source run releases its transfer
+and zero-shot agents' target runs (:func:`released_by`). The benchmark starts each
+run as soon as what it needs exists, so no worker waits for a round to end.
 
 A ``*-zero-shot`` method is its ``*-transfer`` method without the target learning:
 the same source run (shared, not repeated), then the transferred policy acts for
@@ -66,6 +68,7 @@ __all__ = [
     "RunTask",
     "TransferProtocol",
     "make_rounds",
+    "released_by",
     "run_task",
 ]
 
@@ -311,7 +314,8 @@ def make_rounds(
     round_index: int,
     source_steps: Mapping[int, int] | None = None,
 ) -> list[RunTask]:
-    """The tasks of round 0, 1 or 2 (see the module docstring).
+    """The tasks of round 0, 1 or 2 (see the module docstring): round 1 is what the
+    two-level source runs release, round 2 what the SB3 source runs release.
 
     Round 1 needs ``source_steps``: the behavior steps of each seed's two-level
     source run, the budget the SB3 source runs get (times the multiplier).
@@ -330,34 +334,74 @@ def make_rounds(
     if round_index == 0:
         tasks = []
         if protocol.needs_source:
-            tasks += [
-                RunTask(TRANSFER_METHOD, s, -1, protocol, policy_dir, "source") for s in seeds
-            ]
+            tasks += [_source_task(protocol, policy_dir, s) for s in seeds]
         for method in protocol.methods:
             if method not in SOURCE_OF:
                 tasks += targets(method)
         return tasks
     if round_index == 1:
-        tasks = []
         steps = dict(source_steps or {})
-        for method in protocol.sources:
-            if method in SB3_TRANSFER_METHODS:
-                for s in seeds:
-                    if s in steps:
-                        budget = max(1, round(protocol.sb3_source_multiplier * steps[s]))
-                        tasks.append(RunTask(method, s, -1, protocol, policy_dir, "source", budget))
-        for method in protocol.methods:
-            if SOURCE_OF.get(method) == TRANSFER_METHOD:
-                tasks += targets(method)
-        return tasks
+        tasks = []
+        for s in seeds:
+            source = _source_task(protocol, policy_dir, s)
+            released = released_by(protocol, policy_dir, source, steps.get(s, 0))
+            # A seed without its source steps has no SB3 budget yet: its targets only.
+            tasks += [t for t in released if s in steps or t.phase == "target"]
+        # The SB3 source runs first: they are the long ones.
+        return sorted(tasks, key=lambda t: t.phase != "source")
     if round_index == 2:
         return [
             t
-            for m in protocol.methods
-            if SOURCE_OF.get(m) in SB3_TRANSFER_METHODS
-            for t in targets(m)
+            for m in protocol.sources
+            if m in SB3_TRANSFER_METHODS
+            for s in seeds
+            for t in released_by(protocol, policy_dir, _source_task(protocol, policy_dir, s, m), 0)
         ]
     raise ValueError(f"make_rounds: round_index must be 0, 1 or 2, got {round_index!r}")
+
+
+def _source_task(
+    protocol: TransferProtocol, policy_dir: str, seed: int, method: str = TRANSFER_METHOD
+) -> RunTask:
+    return RunTask(method, seed, -1, protocol, policy_dir, "source")
+
+
+def _budget(protocol: TransferProtocol, steps: int) -> int:
+    """An SB3 source run's behavior steps: the two-level source's times the multiplier."""
+    return max(1, round(protocol.sb3_source_multiplier * steps))
+
+
+def released_by(
+    protocol: TransferProtocol, policy_dir: str | Path, source: RunTask, steps: int
+) -> list[RunTask]:
+    """The runs that wait for ``source``, a source run of one seed that took ``steps``
+    behavior steps: after two-level SARSA's, the SB3 source runs of that seed (their
+    budget is ``steps`` times the multiplier) and the target runs of two-level transfer
+    and its zero-shot policy; after an SB3 source run, its transfer and zero-shot
+    methods' target runs. A target run is never a source of anything.
+
+    >>> p = TransferProtocol(methods=("two-level-zero-shot", "dqn-transfer"), seeds=1)
+    >>> [(t.method, t.house, t.budget) for t in released_by(p, "p", make_rounds(p, "p", 0)[0], 40)]
+    [('dqn-transfer', -1, 40), ('two-level-zero-shot', 0, 0)]
+    """
+    if source.phase != "source":
+        return []
+    policy_dir = str(policy_dir)
+    seed = source.seed
+    tasks = []
+    if source.method == TRANSFER_METHOD:
+        tasks += [
+            RunTask(m, seed, -1, protocol, policy_dir, "source", _budget(protocol, steps))
+            for m in protocol.sources
+            if m in SB3_TRANSFER_METHODS
+        ]
+    tasks += [
+        RunTask(m, seed, house, protocol, policy_dir)
+        for m in protocol.methods
+        if SOURCE_OF.get(m) == source.method
+        for house in range(len(protocol.targets()))
+    ]
+    return tasks
 
 
 # ---------------------------------------------------------------- running one task

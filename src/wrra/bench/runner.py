@@ -13,6 +13,12 @@ task; that task is retried on a fresh worker up to ``retries`` times, and the ot
 workers go on. On Ray the same bound is the tasks' ``max_retries``. ``on_result`` is
 called as each task finishes, so callers can save results as they come.
 
+Tasks that need another task's output are released by ``follow_up``: called with each
+result, it returns the tasks that can run now. They run before the tasks still
+queued (they sit on the path the longest chain takes), on the same workers, so no
+round of tasks waits for the slowest run of the round before it; their results follow
+the given tasks', in the order they were released.
+
 >>> results = run_tasks(lambda task: [], [1, 2], backend="serial", progress=False)
 >>> [(r.task, r.ok, r.rows) for r in results]
 [(1, True, ()), (2, True, ())]
@@ -27,6 +33,7 @@ import subprocess
 import sys
 import time
 import traceback
+from collections import deque
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from multiprocessing.connection import Connection, wait
@@ -136,6 +143,7 @@ def run_tasks(
     description: str = "runs",
     retries: int = DEFAULT_RETRIES,
     on_result: Callable[[TaskResult], None] | None = None,
+    follow_up: Callable[[TaskResult], Iterable[Any]] | None = None,
 ) -> list[TaskResult]:
     """Run ``fn`` on every task and return one :class:`TaskResult` per task, in order.
 
@@ -154,10 +162,14 @@ def run_tasks(
         retries: how often a task whose worker died is run again on a fresh one (a
             task that raises is not retried: it would raise again).
         on_result: called with each task's result as soon as it is known.
+        follow_up: called with each task's result after ``on_result``; the tasks it
+            returns are run next, ahead of those still queued, and their results are
+            appended after the given tasks' in the order they were released.
 
     Raises:
         ConfigError: an unknown backend, a bad ``jobs`` or ``retries``, or an ``fn``
-            or task that cannot be pickled to reach the workers (before any task runs).
+            or task that cannot be pickled to reach the workers (before any task runs;
+            a released task that cannot be pickled is that task's error).
             A task that pickles but cannot be loaded in a worker is that task's error.
         MissingExtraError: ``backend="ray"`` without Ray installed.
     """
@@ -180,6 +192,8 @@ def run_tasks(
         _check_picklable(fn, tasks)
 
     results: list[TaskResult | None] = [None] * len(tasks)
+    # Indices of the tasks still to start, the next one leftmost.
+    queue: deque[int] = deque(range(len(tasks)))
     with _progress_bar(len(tasks), description, progress) as bar:
 
         def record(outcome: _Outcome, attempts: int = 1) -> None:
@@ -192,14 +206,22 @@ def run_tasks(
                 bar.set_postfix(failed=failed)
             if on_result is not None:
                 on_result(result)
+            if follow_up is not None:
+                released = list(follow_up(result))
+                start = len(tasks)
+                tasks.extend(released)
+                results.extend([None] * len(released))
+                bar.total += len(released)
+                queue.extendleft(reversed(range(start, len(tasks))))
 
         if backend == "serial":
-            for i, task in enumerate(tasks):
-                record(_execute(fn, i, task))
+            while queue:
+                index = queue.popleft()
+                record(_execute(fn, index, tasks[index]))
         elif backend in ("processes", "loky"):
-            _run_processes(fn, tasks, jobs, retries, record)
+            _run_processes(fn, tasks, queue, jobs, retries, record)
         else:
-            _run_ray(fn, tasks, jobs, address, retries, record)
+            _run_ray(fn, tasks, queue, jobs, address, retries, record)
 
     return results  # type: ignore[return-value]
 
@@ -221,6 +243,8 @@ def _check_picklable(fn: TaskFn, tasks: Sequence[Any]) -> None:
 
 
 class _NoBar:
+    total = 0
+
     def update(self, n: int) -> None:
         pass
 
@@ -283,14 +307,13 @@ class _Worker:
 
 def _run_processes(
     fn: TaskFn,
-    tasks: Sequence[Any],
+    tasks: list[Any],
+    queue: deque[int],
     jobs: int,
     retries: int,
     record: Callable[..., None],
 ) -> None:
-    queue = list(range(len(tasks)))
-    queue.reverse()  # pop() from the end takes tasks in order
-    attempts = [0] * len(tasks)
+    attempts: dict[int, int] = {}
     workers: list[_Worker] = []
     try:
         while queue or any(w.index is not None for w in workers):
@@ -299,10 +322,17 @@ def _run_processes(
                 if idle is None:
                     idle = _Worker()
                     workers.append(idle)
-                index = queue.pop()
-                attempts[index] += 1
-                idle.send(index, fn, tasks[index])
+                index = queue.popleft()
+                attempts[index] = attempts.get(index, 0) + 1
+                try:
+                    idle.send(index, fn, tasks[index])
+                except Exception as exc:  # a released task that cannot be pickled
+                    idle.index = None
+                    error = f"{type(exc).__name__}: the task cannot be sent to a worker: {exc}"
+                    record((index, (), error, traceback.format_exc(), 0.0, 0.0))
             busy = {w.outcomes: w for w in workers if w.index is not None}
+            if not busy:
+                continue  # every task just released failed to be sent
             for conn in wait(list(busy)):
                 worker = busy[conn]
                 index = worker.index
@@ -318,7 +348,7 @@ def _run_processes(
                 workers.remove(worker)
                 worker.stop(kill=True)
                 if attempts[index] <= retries:
-                    queue.append(index)
+                    queue.appendleft(index)
                 else:
                     error = (
                         f"WorkerLost: the worker running it died (exit code "
@@ -342,7 +372,8 @@ def _import_ray() -> Any:
 
 def _run_ray(
     fn: TaskFn,
-    tasks: Sequence[Any],
+    tasks: list[Any],
+    queue: deque[int],
     jobs: int,
     address: str | None,
     retries: int,
@@ -367,18 +398,32 @@ def _run_ray(
     try:
         # max_retries: Ray reruns a task whose worker died, on another worker.
         remote = ray.remote(num_cpus=1, max_retries=retries)(_execute)
-        index_of = {remote.remote(fn, i, task): i for i, task in enumerate(tasks)}
-        pending = list(index_of)
-        while pending:
+        index_of: dict[Any, int] = {}
+        pending: list[Any] = []
+        while queue or pending:
+            # Ray schedules what it is given; released tasks join as they come.
+            while queue:
+                index = queue.popleft()
+                try:
+                    ref = remote.remote(fn, index, tasks[index])
+                except Exception as exc:  # a released task that cannot be pickled
+                    error = f"{type(exc).__name__}: the task cannot be sent to a worker: {exc}"
+                    record((index, (), error, traceback.format_exc(), 0.0, 0.0))
+                    continue
+                index_of[ref] = index
+                pending.append(ref)
+            if not pending:
+                continue  # every task just released failed to be sent
             done, pending = ray.wait(pending, num_returns=1)
             for ref in done:
                 try:
-                    record(ray.get(ref))
+                    outcome = ray.get(ref)
                 except Exception as exc:  # the worker died or could not import fn
                     # Ray's message embeds the remote traceback; its last line is the cause.
                     lines = [line for line in str(exc).splitlines() if line.strip()]
                     error = f"{type(exc).__name__}: {lines[-1].strip() if lines else ''}"
-                    record((index_of[ref], (), error, traceback.format_exc(), 0.0, 0.0))
+                    outcome = (index_of[ref], (), error, traceback.format_exc(), 0.0, 0.0)
+                record(outcome)
     finally:
         if started:
             ray.shutdown()

@@ -43,6 +43,7 @@ from wrra.bench.protocol import (
     RunTask,
     TransferProtocol,
     make_rounds,
+    released_by,
     run_task,
     source_outputs,
 )
@@ -183,46 +184,68 @@ def _copy_from(folder: Path, out: Path, task: RunTask) -> TaskResult | None:
     return _as_result(task, settings, rows)
 
 
-def _run_round(
-    tasks: Sequence[RunTask],
-    out: Path,
-    resume: bool,
-    reused: list[TaskResult],
-    reuse_from: Path | None = None,
-    **kw: Any,
-) -> list[TaskResult]:
-    done = {}
-    for i, task in enumerate(tasks):
-        old = _reuse(out, task) if resume else None
-        if old is None and reuse_from is not None:
-            old = _copy_from(reuse_from, out, task)
-        if old is not None:
-            done[i] = old
-            reused.append(old)
-    todo = [t for i, t in enumerate(tasks) if i not in done]
-    fresh = iter(run_tasks(run_task, todo, on_result=lambda r: _save_run(out, r), **kw))
-    return [done[i] if i in done else next(fresh) for i in range(len(tasks))]
+class _Schedule:
+    """Every run of one benchmark, each released when the source run it needs ends.
+
+    A run saved with the same inputs (``resume``, or in ``reuse_from``) is taken as it
+    is, and releases what waits for it at once; a failed source run releases nothing,
+    and the target runs that waited for it are reported failed, not run.
+    """
+
+    def __init__(
+        self,
+        protocol: TransferProtocol,
+        policies: Path,
+        out: Path,
+        resume: bool,
+        donor: Path | None,
+    ) -> None:
+        self.protocol, self.policies, self.out = protocol, policies, out
+        self.resume, self.donor = resume, donor
+        self.reused: list[TaskResult] = []
+        self.skipped: list[TaskResult] = []
+
+    def to_run(self, tasks: Sequence[RunTask]) -> list[RunTask]:
+        """The tasks among ``tasks`` and what they release that must run."""
+        todo, pending = [], list(tasks)
+        while pending:
+            task = pending.pop(0)
+            old = _reuse(self.out, task) if self.resume else None
+            if old is None and self.donor is not None:
+                old = _copy_from(self.donor, self.out, task)
+            if old is None:
+                todo.append(task)
+            else:
+                self.reused.append(old)
+                pending[:0] = self.released(old)
+        return todo
+
+    def released(self, result: TaskResult) -> list[RunTask]:
+        """The runs that ``result``'s end lets start (none for a failed source run,
+        whose waiting target runs are reported as failed)."""
+        task = result.task
+        steps = sum(row.behaviors for row in result.rows)
+        waiting = released_by(self.protocol, self.policies, task, steps)
+        if result.ok:
+            return waiting
+        while waiting:
+            t = waiting.pop(0)
+            if t.phase == "source":
+                waiting += released_by(self.protocol, self.policies, t, 0)
+            else:
+                reason = f"SourceFailed: no source run for seed {t.seed}"
+                self.skipped.append(TaskResult(t, (), reason))
+        return []
+
+    def follow_up(self, result: TaskResult) -> list[RunTask]:
+        return self.to_run(self.released(result))
 
 
-def _source_steps(results: Sequence[TaskResult], method: str) -> dict[int, int]:
-    return {
-        r.task.seed: sum(row.behaviors for row in r.rows)
-        for r in results
-        if r.ok and r.task.phase == "source" and r.task.method == method
-    }
-
-
-def _skip(tasks: Sequence[RunTask], ok_seeds: Mapping[str, set[int]]) -> tuple[list, list]:
-    """The tasks that can run, and failed results for the target runs of a transfer
-    method whose seed has no source run (its source failed)."""
-    runnable, skipped = [], []
-    for t in tasks:
-        source = SOURCE_OF.get(t.method)
-        if t.phase == "target" and source is not None and t.seed not in ok_seeds[source]:
-            skipped.append(TaskResult(t, (), f"SourceFailed: no source run for seed {t.seed}"))
-        else:
-            runnable.append(t)
-    return runnable, skipped
+def _run_order(result: TaskResult) -> tuple[int, int, int, int]:
+    """Source runs first, then by method, seed and house: the order of the result
+    files, whatever order the runs ended in."""
+    t = result.task
+    return (t.phase != "source", METHODS.index(t.method), t.seed, t.house)
 
 
 # --- the report ---------------------------------------------------------------------
@@ -396,17 +419,18 @@ def run_transfer_benchmark(
         progress=progress,
         address=address,
         retries=retries,
-        reuse_from=donor,
     )
-    policies = out / "policies"
-    reused: list[TaskResult] = []
-    results = _run_round(make_rounds(protocol, policies, 0), out, resume, reused, **kw)
-    # SB3 source runs exist only for seeds whose two-level source run succeeded.
-    steps = _source_steps(results, TRANSFER_METHOD)
-    for round_index in (1, 2):
-        ok = {m: set(_source_steps(results, m)) for m in set(SOURCE_OF.values())}
-        runnable, skipped = _skip(make_rounds(protocol, policies, round_index, steps), ok)
-        results += _run_round(runnable, out, resume, reused, **kw) + skipped
+    schedule = _Schedule(protocol, out / "policies", out, resume, donor)
+    first = schedule.to_run(make_rounds(protocol, schedule.policies, 0))
+    results = run_tasks(
+        run_task,
+        first,
+        on_result=lambda r: _save_run(out, r),
+        follow_up=schedule.follow_up,
+        **kw,
+    )
+    reused = schedule.reused
+    results = sorted([*results, *reused, *schedule.skipped], key=_run_order)
     reused_ids = {id(r) for r in reused}
     agent_seconds = sum(r.wall_time for r in results if id(r) not in reused_ids)
     t_write = time.perf_counter()
