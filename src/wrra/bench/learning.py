@@ -35,8 +35,8 @@ import wrra  # noqa: F401  (registers the wrra/... ids)
 from wrra.baselines.agents import PolicyAgent, oracle_path_length, run_episodes
 from wrra.bench.files import write_results
 from wrra.bench.metrics import mean_ci, moving_average
-from wrra.bench.protocol import TransferProtocol, make_rounds, run_task
-from wrra.bench.runner import collect_rows, failures, run_tasks
+from wrra.bench.protocol import RunTask, TransferProtocol, make_rounds, released_by, run_task
+from wrra.bench.runner import TaskResult, collect_rows, failures, run_tasks
 from wrra.bench.schema import EpisodeRow, rows_from_records
 from wrra.envs.generator import FAMILIES, HELD_OUT_FAMILIES, generate_layout
 from wrra.envs.house_env import HouseEnv
@@ -200,8 +200,13 @@ def run_learning_benchmark(
         paper_tasks = make_rounds(paper, policy_dir / "paper", 0)
         first = make_rounds(transfer, policy_dir, 0)
         kw = dict(jobs=jobs, backend=backend, progress=progress)
-        results = run_tasks(run_task, [*paper_tasks, *first], **kw)
-        results += run_tasks(run_task, make_rounds(transfer, policy_dir, 1), **kw)
+        # A source run releases its seed's target runs (which fail, named, without it).
+        results = run_tasks(run_task, [*paper_tasks, *first], follow_up=_released, **kw)
+        order = {
+            t: i
+            for i, t in enumerate([*paper_tasks, *first, *make_rounds(transfer, policy_dir, 1)])
+        }
+        results.sort(key=lambda r: order[r.task])  # the order of the files, whatever ended first
     bad = failures(results)
     rows = collect_rows(results)
     paper_rows = [r for r in rows if r.house == "paper"]
@@ -332,6 +337,12 @@ class StudyTask:
     target_episodes: int
     zero_shot_episodes: int
     max_behaviors: int = 60
+
+
+def _released(result: TaskResult) -> list[RunTask]:
+    t = result.task
+    steps = sum(row.behaviors for row in result.rows)
+    return released_by(t.protocol, t.policy_dir, t, steps)
 
 
 def _generated(house: str) -> tuple[str, int] | None:
@@ -517,8 +528,17 @@ def run_transfer_study(
         paper = [task("paper-policy", s, h) for s in range(seeds) for h in targets]
         target = [task(v, s, h) for v in variants for s in range(seeds) for h in targets]
         kw = dict(jobs=jobs, backend=backend, progress=progress)
-        results = run_tasks(run_study_task, sources + paper, **kw)
-        results += run_tasks(run_study_task, target, **kw)
+
+        def released(result: TaskResult) -> list[StudyTask]:
+            """A variant's source run releases its seed's runs on every house."""
+            t = result.task
+            if t.variant == "paper-policy" or t.house:
+                return []
+            return [r for r in target if (r.variant, r.seed) == (t.variant, t.seed)]
+
+        results = run_tasks(run_study_task, sources + paper, follow_up=released, **kw)
+        order = {t: i for i, t in enumerate(sources + paper + target)}
+        results.sort(key=lambda r: order[r.task])
     bad = failures(results)
     rows = collect_rows(results)
     figures: dict[str, Any] = {"variants": summarize_study(rows), "failed_runs": len(bad)}
