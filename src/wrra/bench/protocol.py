@@ -380,7 +380,9 @@ def released_by(
     and its zero-shot policy; after an SB3 source run, its transfer and zero-shot
     methods' target runs. A target run is never a source of anything.
 
-    >>> p = TransferProtocol(methods=("two-level-zero-shot", "dqn-transfer"), seeds=1)
+    >>> p = TransferProtocol(
+    ...     methods=("two-level-zero-shot", "dqn-transfer"), seeds=1, target_houses=1
+    ... )
     >>> [(t.method, t.house, t.budget) for t in released_by(p, "p", make_rounds(p, "p", 0)[0], 40)]
     [('dqn-transfer', -1, 40), ('two-level-zero-shot', 0, 0)]
     """
