@@ -109,6 +109,46 @@ def test_reset_is_never_terminal_in_generated_houses(preset):
         assert info["valid_behaviors"]
 
 
+def test_with_false_detections_the_first_look_confirms_what_is_in_view():
+    # An object counts once seen in two frames under false detections; at reset the
+    # robot reads its cameras that often standing still, so the start room is as
+    # recognised as without them (it was inUnknownRoom, and the first behavior had to
+    # be an exploration).
+    clean = HouseEnv(layout="paper")
+    flaky = HouseEnv(layout="paper", world_config={"false_detection_rate": 0.5})
+    expected, expected_info = clean.reset(seed=0)
+    assert not expected.holds("inUnknownRoom")
+    situation, info = flaky.reset(seed=0)
+    assert flaky.perception.min_sightings == 2
+    assert situation == expected
+    assert info["believed_room"] == expected_info["believed_room"]
+    assert flaky.world.path_length == 0.0 and flaky.world.total_ticks > 0
+
+
+def test_the_oracle_starts_afresh_in_every_episode_after_a_first_look():
+    # The oracle told a new episode by a world at tick 0; the first look takes ticks,
+    # so it now tells it by the new world that reset builds.
+    env = gymnasium.make("wrra/HouseEval-v0", world_config="realistic").unwrapped
+    agent = OracleAgent()
+
+    def episode() -> list[str]:
+        situation, info = env.reset(seed=3)
+        assert env.world.total_ticks > 0  # the first look took ticks
+        behaviors = []
+        terminated = truncated = False
+        while not (terminated or truncated):
+            behavior = agent(env, situation, tuple(info["valid_behaviors"]))
+            behaviors.append(str(behavior))
+            situation, _, terminated, truncated, info = env.step(behavior)
+        assert info["success"]
+        return behaviors
+
+    first = episode()
+    agent._explored["hallway1"] = 2  # what an episode may leave behind
+    assert episode() == first  # the same episode again
+    assert "hallway1" not in agent._explored  # nothing kept from the first
+
+
 def test_stepping_after_termination_raises():
     env = gymnasium.make("wrra/PaperHouse-v0").unwrapped
     agent = OracleAgent()

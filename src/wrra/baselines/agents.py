@@ -94,12 +94,14 @@ class OracleAgent:
         self._avoid: set[str] = set()
         self._explored: dict[str, int] = {}
         self._entered: dict[str, str] = {}
+        self._world: Any = None
 
     def __call__(self, env: Any, situation: Situation, valid: tuple[Atom, ...]) -> Atom:
         base = env.unwrapped
         result = base.last_result
         here = base.world.current_room()
-        if result is None and self._last is not None and base.world.total_ticks == 0:
+        if base.world is not self._world:  # a new episode (reset builds a new world)
+            self._world = base.world
             self._last, self._last_door = None, None  # a new episode
             self._failures, self._avoid, self._explored, self._entered = {}, set(), {}, {}
         if self._last is not None and self._last.predicate == "goToNextPlace" and here:

@@ -152,7 +152,10 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
     from the pose estimate of its frame and its range and bearing, and lies in the
     place beyond a door when its line of sight crosses that door's gap (see
     :mod:`wrra.perception.placement`); with false detections configured, an object
-    counts once seen in two frames. The beyond-the-door atoms rest on the objects
+    counts once seen in two frames, so at reset the robot stands still until its
+    cameras have read that many frames (a few ticks, no path): the first situation
+    holds what a look from the start confirms, as it does without false detections.
+    The beyond-the-door atoms rest on the objects
     glimpsed through ``d``, for each door seen from the place (in view now or
     before). ``info["atom_probabilities"]`` gives each
     atom's probability; ``info["places"]`` every place's belief, glimpsed places
@@ -388,6 +391,13 @@ class HouseEnv(gymnasium.Env[Situation, Atom]):
         self.last_result = None
         log = self._sensor_log()
         percept = self.world.sense()
+        looks = 1
+        while looks < self.perception.min_sightings:
+            # An object counts once seen in min_sightings frames: the first look is
+            # that many camera frames, standing still.
+            if self.world.tick(0.0, 0.0) and log[-1].objects is not None:
+                looks += 1
+                percept = self.world.percept()
         self._situation = self.perception.reset(percept, self._drain(log))
         self._done = False
         self._n_behaviors = 0
